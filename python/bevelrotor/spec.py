@@ -145,6 +145,7 @@ class Mesh:
     stiffness: float | None = None
     damping: float = 0.0
     name: str = ""
+    coefficients: dict | None = None  # explicit a1..d2 (overrides the geometry; model checks only)
 
 
 @dataclass

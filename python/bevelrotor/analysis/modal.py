@@ -1,0 +1,207 @@
+"""Complex modes of the reduced system M q'' + (C + G) q' + K q = 0 at one speed.
+
+Rigid-body (zero-frequency) modes are found as the null space of K_r (Jacobi-scaled SVD) and,
+when they are also annihilated by C_r + G_r (the usual case: free twist of the train, axial slide
+of a rotor, neither touched by bearings or gyroscopics), they are split off exactly: the flexible
+coordinates xi live in the M-orthogonal complement Q of that null space, q_r = N eta + Q xi, and
+the two sets decouple. The eigen-solve then runs on the flexible set only, so no numerically
+fuzzy zero eigenvalue (a 2x2 Jordan block in first-order form) can pose as a low mode.
+
+Eigen-solves: ``scipy.linalg.eigh(K, M)`` for undamped, non-gyroscopic systems; otherwise the
+first-order form A = [[0, I], [-M\\K, -M\\(C+G)]] via a Cholesky solve (no explicit inverse) and
+LAPACK ``geev``.
+
+Direction shares: the kinetic-energy share of each mode in the physical groups
+lateral x (x, psi), lateral y (y, phi), axial (z) and torsional (theta), from the full-coordinate
+shape T phi and the full mass matrix: e_i = Re(conj(q_i) (M q)_i), summed per group.
+
+Whirl: at each lateral node, w = 2 Im(X conj(Y)) / (|X|^2 + |Y|^2) is +1 for a circular forward
+orbit (turning with the rotor's spin, from +x to +y) and -1 backward; the mode's whirl is the
+lateral kinetic-energy weighted mean, positive = forward.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from bevelrotor.spec import DIRECTIONS
+
+GROUPS = ("lateral_x", "lateral_y", "axial", "torsional")
+_GROUP_OF = {"x": 0, "psi": 0, "y": 1, "phi": 1, "z": 2, "theta": 3}
+
+
+@dataclass
+class Split:
+    """Rigid/flexible split of a reduced system: q_r = N eta + Q xi."""
+
+    N: np.ndarray  # (n_r, n_rigid), M-orthonormal
+    Q: np.ndarray  # (n_r, n_flex)
+
+
+def rigid_body_basis(M, K, rtol: float = 1e-9) -> np.ndarray:
+    """M-orthonormal basis of the null space of K [(n, k)], from a Jacobi-scaled SVD."""
+    d = np.sqrt(np.maximum(np.abs(np.diag(K)), np.abs(np.diag(M)) * 1e-12 * np.abs(np.diag(K)).max()))
+    d[d == 0] = 1.0
+    S = K / d[:, None] / d[None, :]
+    _, s, vh = linalg.svd(S)
+    null = vh[s < rtol * s.max()].T / d[:, None]
+    if null.shape[1] == 0:
+        return null
+    # M-orthonormalise (Cholesky of the small Gram matrix).
+    Gm = null.T @ M @ null
+    L = linalg.cholesky((Gm + Gm.T) / 2, lower=True)
+    return linalg.solve_triangular(L, null.T, lower=True).T
+
+
+def split_rigid(M, D, K, rtol: float = 1e-9) -> Split:
+    """Split off the rigid-body modes that decouple exactly (K N = 0 and D N = N^T D = 0).
+
+    Parameters
+    ----------
+    M, D, K : ndarray
+        Mass, total velocity matrix (C + G) and stiffness of the reduced system.
+    """
+    n = M.shape[0]
+    N = rigid_body_basis(M, K, rtol)
+    if N.shape[1]:
+        scale_d = max(np.abs(D).max(), 1e-300)
+        res = max(np.abs(D @ N).max(), np.abs(N.T @ D).max()) / scale_d
+        res_k = max(np.abs(K @ N).max(), np.abs(N.T @ K).max()) / np.abs(K).max()
+        if res > 1e-8 or res_k > 1e-8:
+            N = N[:, :0]
+    if N.shape[1] == 0:
+        return Split(N, np.eye(n))
+    # Complement: null space of N^T M (orthonormal columns).
+    Q = linalg.null_space(N.T @ M)
+    return Split(N, Q)
+
+
+@dataclass
+class Modes:
+    """Complex modes at one speed (flexible modes only, one of each conjugate pair).
+
+    Attributes
+    ----------
+    eigenvalues : ndarray (k,) complex
+        lambda = sigma + j omega_d [1/s].
+    frequency : ndarray (k,)
+        Damped natural frequency omega_d [rad/s] (0 for real, overdamped roots).
+    damping_ratio, log_decrement : ndarray (k,)
+        zeta = -sigma/|lambda| [-]; delta = -2 pi sigma/omega_d [-] (inf for real roots).
+    shapes : ndarray (n_full, k) complex
+        Mode shapes in full physical coordinates, normalised to unit largest entry.
+    shares : ndarray (k, 4)
+        Kinetic-energy shares in lateral x, lateral y, axial, torsional.
+    whirl : ndarray (k,)
+        +1 forward ... -1 backward (0 for no lateral motion).
+    n_rigid : int
+        Number of rigid-body (zero-frequency) modes split off.
+    speed : float
+        Rotor-1 speed [rad/s].
+    """
+
+    eigenvalues: np.ndarray
+    frequency: np.ndarray
+    damping_ratio: np.ndarray
+    log_decrement: np.ndarray
+    shapes: np.ndarray
+    shares: np.ndarray
+    whirl: np.ndarray
+    n_rigid: int
+    speed: float
+
+    def __len__(self):
+        return len(self.eigenvalues)
+
+    def dominant(self, k: int) -> str:
+        return GROUPS[int(np.argmax(self.shares[k]))]
+
+
+def state_eigen(M, D, K, vectors: bool = True):
+    """Eigenvalues (and right eigenvectors, displacement part) of M q'' + D q' + K q = 0."""
+    n = M.shape[0]
+    if not np.any(D):
+        if np.allclose(K, K.T, rtol=0, atol=1e-12 * np.abs(K).max()):
+            w2, V = linalg.eigh(K, M)
+            lam_pos = np.sqrt(w2.astype(complex)) * 1j
+            return (lam_pos, V.astype(complex)) if vectors else lam_pos
+    cho = linalg.cho_factor(M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -linalg.cho_solve(cho, K)
+    A[n:, n:] = -linalg.cho_solve(cho, D)
+    if vectors:
+        lam, V = linalg.eig(A, check_finite=False)
+        return lam, V[:n]
+    return linalg.eigvals(A, check_finite=False)
+
+
+def _pick_half(lam, V):
+    """One of each conjugate pair (Im >= 0); real roots kept once each."""
+    keep = lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)
+    real = np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0)
+    idx = np.r_[np.nonzero(keep)[0], np.nonzero(real)[0]]
+    return lam[idx], V[:, idx]
+
+
+def shares_and_whirl(model, q_full: np.ndarray):
+    """Direction shares (k, 4) and whirl (k,) of full-coordinate shapes (n_full, k)."""
+    M = model.M
+    dirs = np.array([_GROUP_OF[DIRECTIONS[i % 6]] for i in range(model.n)])
+    e = np.real(np.conj(q_full) * (M @ q_full))
+    shares = np.zeros((q_full.shape[1], 4))
+    for g in range(4):
+        # Summed per group before clipping: consistent-mass cross terms (x-psi) cancel inside a group.
+        shares[:, g] = np.maximum(e[dirs == g].sum(axis=0), 0.0)
+    tot = shares.sum(axis=1, keepdims=True)
+    tot[tot == 0] = 1.0
+    shares /= tot
+    X = q_full[0::6]
+    Y = q_full[1::6]
+    wx = e[0::6] + e[1::6]
+    denom = np.abs(X) ** 2 + np.abs(Y) ** 2
+    local = np.where(denom > 0, 2 * np.imag(X * np.conj(Y)) / np.where(denom > 0, denom, 1.0), 0.0)
+    wsum = wx.sum(axis=0)
+    whirl = np.where(wsum > 0, (local * wx).sum(axis=0) / np.where(wsum > 0, wsum, 1.0), 0.0)
+    return shares, whirl
+
+
+def modes(model, speed: float, *, shapes: bool = True, rtol_rigid: float = 1e-9) -> Modes:
+    """Complex modes of ``model`` (a :class:`RotorTrain`) at rotor-1 speed ``speed`` [rad/s].
+
+    Returns the flexible modes sorted by damped natural frequency (real roots last).
+    """
+    red = model.reduced(speed)
+    D = red.C + red.G
+    sp = split_rigid(red.M, D, red.K, rtol_rigid)
+    Q = sp.Q
+    Mf, Df, Kf = Q.T @ red.M @ Q, Q.T @ D @ Q, Q.T @ red.K @ Q
+    lam, V = state_eigen(Mf, Df, Kf, vectors=True)
+    lam, V = _pick_half(lam, V)
+    order = sorted(range(len(lam)), key=lambda i: (lam[i].imag <= 0, abs(lam[i].imag) if lam[i].imag > 0 else abs(lam[i])))
+    lam, V = lam[order], V[:, order]
+    q = red.T @ (Q @ V)
+    imax = np.argmax(np.abs(q), axis=0)
+    q = q / q[imax, np.arange(q.shape[1])]
+    sh, wh = shares_and_whirl(model, q)
+    mag = np.abs(lam)
+    freq = np.where(lam.imag > 0, lam.imag, 0.0)
+    zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1), 0.0)
+    with np.errstate(divide="ignore"):
+        logdec = np.where(freq > 0, -2 * np.pi * lam.real / np.where(freq > 0, freq, 1), np.inf)
+    return Modes(lam, freq, zeta, logdec, q if shapes else None, sh, wh, sp.N.shape[1], speed)
+
+
+def eigenvalues(model, speed: float, rtol_rigid: float = 1e-9) -> np.ndarray:
+    """All flexible eigenvalues (both of each pair) at ``speed`` [rad/s], no vectors."""
+    red = model.reduced(speed)
+    D = red.C + red.G
+    sp = split_rigid(red.M, D, red.K, rtol_rigid)
+    Q = sp.Q
+    lam = state_eigen(Q.T @ red.M @ Q, Q.T @ D @ Q, Q.T @ red.K @ Q, vectors=False)
+    if np.all(lam.imag >= 0) and len(lam) == Q.shape[1]:
+        lam = np.r_[lam, np.conj(lam)]  # eigh path returned half the spectrum
+    return lam

@@ -1,0 +1,208 @@
+"""Connections of a node to ground: rigid, linear 8-coefficient, springs, oil-film bearings.
+
+Each support adds its stiffness and damping to the full matrices at the node's DOFs (in the
+rotor's own frame) or, for ``rigid``, names the DOFs that the constraint transform eliminates
+exactly. Bearing coefficients follow the project convention dF = -(K dq + C dq'), dq = (x, y).
+
+Oil-film bearings are evaluated at the speed of the rotor that carries them. Their static load
+defaults to the gravity statics of that rotor (:meth:`RotorTrain.gravity_loads`); a negative
+reaction (a bearing that holds the shaft down) is taken by magnitude: a plain journal bearing's
+coefficients are unchanged by turning the load through 180 degrees. For a tilting-pad bearing
+the same magnitude rule is an approximation (its pad layout is not symmetric under 180 deg).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bevelrotor import BevelRotorError
+from bevelrotor.spec import DIRECTIONS, Support
+
+
+class _Base:
+    kind = ""
+    lateral = False
+
+    def __init__(self, spec: Support, model):
+        self.spec = spec
+        self.node = spec.node
+        self.model = model
+        self.p = spec.params
+
+    def fixed_dofs(self):
+        return []
+
+    def add_constant(self, K, C):
+        pass
+
+    def add_speed_dependent(self, K, C, rotor_speeds, whirl=None):
+        pass
+
+    def coefficients(self, rotor_speeds, whirl=None):
+        """(K 2x2, C 2x2) at the node's x, y for bearings; None for other supports."""
+        return None
+
+    def _xy(self):
+        return [self.model.dof(self.node, "x"), self.model.dof(self.node, "y")]
+
+    def own_speed(self, rotor_speeds) -> float:
+        return float(rotor_speeds[self.model.rotor_of(self.node)])
+
+    def describe(self) -> str:
+        return f"{self.kind} at node {self.node}"
+
+
+class RigidSupport(_Base):
+    """Exact elimination of the listed DOFs (q_i = 0)."""
+
+    kind = "rigid"
+
+    def __init__(self, spec, model):
+        super().__init__(spec, model)
+        self.directions = list(self.p.get("directions", []))
+        self.lateral = "y" in self.directions
+
+    def fixed_dofs(self):
+        return [self.model.dof(self.node, d) for d in self.directions]
+
+    def describe(self):
+        return f"rigid {'/'.join(self.directions)} at node {self.node}"
+
+
+class SpringSupport(_Base):
+    """Spring (and dashpot) to ground on one DOF: axial k_a, torsional k_t, ... (paper 4.2)."""
+
+    kind = "spring"
+
+    def __init__(self, spec, model):
+        super().__init__(spec, model)
+        self.direction = self.p["direction"]
+        if self.direction not in DIRECTIONS:
+            raise BevelRotorError(f"supports: spring direction {self.direction!r} unknown")
+        self.k = float(self.p.get("k", 0.0))
+        self.c = float(self.p.get("c", 0.0))
+        self.lateral = self.direction == "y"
+
+    def add_constant(self, K, C):
+        i = self.model.dof(self.node, self.direction)
+        K[i, i] += self.k
+        C[i, i] += self.c
+
+    def describe(self):
+        return f"spring {self.direction} k={self.k:.4g} at node {self.node}"
+
+
+class LinearBearing(_Base):
+    """Eight-coefficient bearing, constant or interpolated in the rotor's speed."""
+
+    kind = "linear"
+    lateral = True
+
+    def __init__(self, spec, model):
+        super().__init__(spec, model)
+        self.k = np.array(self.p.get("k", np.zeros((2, 2))), dtype=float)
+        self.c = np.array(self.p.get("c", np.zeros((2, 2))), dtype=float)
+        table = self.p.get("table") or []
+        self.table = sorted(((float(s), np.array(k, float), np.array(c, float)) for s, k, c in table),
+                            key=lambda r: r[0])
+
+    def coefficients(self, rotor_speeds, whirl=None):
+        if not self.table:
+            return self.k, self.c
+        w = self.own_speed(rotor_speeds)
+        speeds = np.array([r[0] for r in self.table])
+        Ks = np.array([r[1] for r in self.table])
+        Cs = np.array([r[2] for r in self.table])
+        K = np.array([[np.interp(w, speeds, Ks[:, i, j]) for j in range(2)] for i in range(2)])
+        C = np.array([[np.interp(w, speeds, Cs[:, i, j]) for j in range(2)] for i in range(2)])
+        return K, C
+
+    def add_constant(self, K, C):
+        if not self.table:
+            ix = np.ix_(self._xy(), self._xy())
+            K[ix] += self.k
+            C[ix] += self.c
+
+    def add_speed_dependent(self, K, C, rotor_speeds, whirl=None):
+        if self.table:
+            k, c = self.coefficients(rotor_speeds)
+            ix = np.ix_(self._xy(), self._xy())
+            K[ix] += k
+            C[ix] += c
+
+
+class OilFilmBearing(_Base):
+    """Plain journal or tilting-pad bearing; coefficients re-evaluated at every speed."""
+
+    lateral = True
+
+    def __init__(self, spec, model):
+        super().__init__(spec, model)
+        self.kind = spec.kind
+        if spec.kind == "journal":
+            from bevelrotor.elements.bearings.journal import PlainJournalBearing
+
+            self.bearing = PlainJournalBearing(
+                self.p["diameter"], self.p["length"], self.p["clearance_ratio"], self.p["viscosity"])
+        else:
+            from bevelrotor.elements.bearings.tilting_pad import TiltingPadBearing
+
+            extra = {k: self.p[k] for k in ("pads", "pad_arc", "pivot_offset", "preload", "load_on_pad")
+                     if k in self.p}
+            self.bearing = TiltingPadBearing(
+                self.p["diameter"], self.p["length"], self.p["clearance_ratio"], self.p["viscosity"], **extra)
+        self._cache: dict = {}
+
+    @property
+    def load(self) -> float:
+        """Static load magnitude [N]: the given ``load`` or the gravity statics reaction."""
+        if self.p.get("load") is not None:
+            return float(self.p["load"])
+        return abs(self.model.gravity_loads()[self.node])
+
+    def coefficients(self, rotor_speeds, whirl=None):
+        w = self.own_speed(rotor_speeds)
+        key = (w, whirl)
+        if key not in self._cache:
+            if self.kind == "journal":
+                self._cache[key] = self.bearing.coefficients(self.load, w)
+            else:
+                ratio = None if whirl is None else whirl
+                self._cache[key] = self.bearing.coefficients(self.load, w, whirl_frequency=ratio)
+            if len(self._cache) > 4096:
+                self._cache.clear()
+        return self._cache[key]
+
+    def add_speed_dependent(self, K, C, rotor_speeds, whirl=None):
+        k, c = self.coefficients(rotor_speeds, whirl)
+        ix = np.ix_(self._xy(), self._xy())
+        K[ix] += k
+        C[ix] += c
+
+    def static_state(self, rotor_speeds) -> dict:
+        """Eccentricity ratio and attitude angle [rad] at the rotor's speed, where defined."""
+        w = self.own_speed(rotor_speeds)
+        if hasattr(self.bearing, "eccentricity"):
+            eps, att = self.bearing.eccentricity(self.load, w)
+            return {"eccentricity": float(eps), "attitude_deg": float(np.degrees(att))}
+        return {}
+
+
+_KINDS = {
+    "rigid": RigidSupport,
+    "spring": SpringSupport,
+    "linear": LinearBearing,
+    "journal": OilFilmBearing,
+    "tilting_pad": OilFilmBearing,
+}
+
+
+def make_support(spec: Support, model):
+    """Build the support object for a validated :class:`bevelrotor.spec.Support`."""
+    try:
+        cls = _KINDS[spec.kind]
+    except KeyError:
+        raise BevelRotorError(
+            f"supports: kind {spec.kind!r} unknown (one of {', '.join(_KINDS)})") from None
+    model.node(spec.node)
+    return cls(spec, model)

@@ -1,0 +1,332 @@
+"""Assembly of a geared rotor train: M, C, G(Omega), K and the constraint transform T.
+
+Full coordinates q (6 DOF per finite-element node, every rotor in its own frame) are related to
+the reduced, independent coordinates q_r by q = T q_r. T eliminates exactly
+
+* every rigidly supported DOF (q_i = 0; no large-number penalty), and
+* for every rigid gear mesh, the driven gear's theta through the constraint (5)
+  (the paper's choice: 8 x 6 - 1 = 47 DOF for its system before supports).
+
+so that M_r = T^T M T, K_r = T^T K T, C_r = T^T C T, G_r = T^T G T and Q_r = T^T Q. Every
+result is mapped back with T and reported in physical, full coordinates.
+
+Speeds: the first rotor is the reference. Omega is its speed [rad/s]; every other rotor runs at
+ratio_i * Omega, with the ratios following from the meshes (Omega2 = Omega1 r_b1/r_b2, each
+rotor spinning about its own +z). G(Omega) = sum_i ratio_i Omega G_i, G_i per unit speed.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy import linalg
+
+from bevelrotor import BevelRotorError
+from bevelrotor.elements.disk import RigidDisk
+from bevelrotor.elements.shaft import ShaftElement
+from bevelrotor.elements.supports import make_support
+from bevelrotor.mesh import MeshGeometry
+from bevelrotor.spec import DIRECTIONS, Train
+
+NDOF = 6
+_DIR_INDEX = {d: i for i, d in enumerate(DIRECTIONS)}
+
+
+@dataclass(frozen=True)
+class Node:
+    """A finite-element node: its label (user nodes keep theirs), rotor, axial position [m]."""
+
+    label: object
+    rotor: int
+    z: float
+    user: bool
+
+
+@dataclass
+class Reduced:
+    """Reduced second-order system at one speed: M q'' + (C + G) q' + K q = Q (size n_r)."""
+
+    M: np.ndarray
+    C: np.ndarray
+    G: np.ndarray
+    K: np.ndarray
+    T: np.ndarray
+    speed: float
+
+
+class RotorTrain:
+    """The finite-element model of a :class:`bevelrotor.spec.Train`.
+
+    Parameters
+    ----------
+    train : Train
+        Validated description (see :mod:`bevelrotor.scenario`).
+    """
+
+    def __init__(self, train: Train):
+        self.train = train
+        self.nodes: list[Node] = []
+        self._node_index: dict = {}
+        self._elements: list[tuple[int, int, ShaftElement]] = []
+        self._build_nodes()
+        self.n = NDOF * len(self.nodes)
+        self.meshes = [
+            (m, MeshGeometry(m.pressure_angle, m.spiral_angle, m.cone_angle1, m.cone_angle2,
+                             m.base_radius1, m.base_radius2, m.hand,
+                             None if m.coefficients is None else tuple(
+                                 m.coefficients[k] for k in ("a1", "b1", "c1", "d1", "a2", "b2", "c2", "d2"))))
+            for m in train.meshes
+        ]
+        self.ratios = self._speed_ratios()
+        self.supports = [make_support(s, self) for s in train.supports]
+        self._assemble_constant()
+
+    # ------------------------------------------------------------------ topology
+    def _build_nodes(self):
+        for r, rotor in enumerate(self.train.rotors):
+            z_of = dict(zip(rotor.nodes, rotor.positions))
+            seg_by_start = {}
+            for seg in rotor.segments:
+                seg_by_start[seg.start] = seg
+            for k, label in enumerate(rotor.nodes):
+                self._add_node(Node(label, r, float(z_of[label]), True))
+                if k + 1 == len(rotor.nodes):
+                    break
+                nxt = rotor.nodes[k + 1]
+                seg = seg_by_start.get(label)
+                if seg is None or seg.stop != nxt:
+                    raise BevelRotorError(f"rotors[{r}]: no segment from node {label} to node {nxt}")
+                mat = self.train.materials[seg.material]
+                length = (z_of[nxt] - z_of[label]) / seg.elements
+                for e in range(seg.elements):
+                    a = len(self.nodes) - 1
+                    if e + 1 < seg.elements:
+                        self._add_node(Node(f"{label}-{nxt}#{e + 1}", r, z_of[label] + (e + 1) * length, False))
+                        b = len(self.nodes) - 1
+                    else:
+                        b = None  # the next user node, added on the next loop pass
+                    el = ShaftElement(length, seg.outer_diameter, seg.inner_diameter, mat.E, mat.G,
+                                      mat.density, seg.shear)
+                    self._elements.append((a, b, el))
+        # Resolve the element end that points at the following user node.
+        fixed = []
+        for a, b, el in self._elements:
+            fixed.append((a, a + 1 if b is None else b, el))
+        self._elements = fixed
+
+    def _add_node(self, node: Node):
+        if node.label in self._node_index:
+            raise BevelRotorError(f"node {node.label!r}: label used twice")
+        self._node_index[node.label] = len(self.nodes)
+        self.nodes.append(node)
+
+    def node(self, label) -> Node:
+        try:
+            return self.nodes[self._node_index[label]]
+        except KeyError:
+            raise BevelRotorError(f"node {label!r}: no such node") from None
+
+    def dof(self, label, direction: str) -> int:
+        """Full-coordinate index of DOF ``direction`` (x, y, z, phi, psi, theta) at node ``label``."""
+        if direction not in _DIR_INDEX:
+            raise BevelRotorError(f"direction {direction!r}: must be one of {', '.join(DIRECTIONS)}")
+        self.node(label)
+        return NDOF * self._node_index[label] + _DIR_INDEX[direction]
+
+    @cached_property
+    def dof_names(self) -> list[tuple[str, object, str]]:
+        """(rotor name, node label, direction) of every full DOF, in index order."""
+        out = []
+        for nd in self.nodes:
+            for d in DIRECTIONS:
+                out.append((self.train.rotors[nd.rotor].name, nd.label, d))
+        return out
+
+    def rotor_of(self, label) -> int:
+        return self.node(label).rotor
+
+    def _speed_ratios(self) -> np.ndarray:
+        """Speed of each rotor relative to rotor 0, propagated through the mesh graph."""
+        nr = len(self.train.rotors)
+        ratio = [None] * nr
+        ratio[0] = 1.0
+        adj = {i: [] for i in range(nr)}
+        for m, geo in self.meshes:
+            r1, r2 = self.rotor_of(m.gear1), self.rotor_of(m.gear2)
+            adj[r1].append((r2, geo.ratio))
+            adj[r2].append((r1, 1.0 / geo.ratio))
+        queue = deque([0])
+        while queue:
+            i = queue.popleft()
+            for j, fac in adj[i]:
+                want = ratio[i] * fac
+                if ratio[j] is None:
+                    ratio[j] = want
+                    queue.append(j)
+                elif not np.isclose(ratio[j], want, rtol=1e-9):
+                    raise BevelRotorError(
+                        f"meshes: inconsistent speed ratios for rotor {self.train.rotors[j].name!r} "
+                        f"({ratio[j]:.6g} vs {want:.6g}): the gear train is kinematically locked")
+        for i, r in enumerate(ratio):
+            if r is None:
+                # A rotor not geared to rotor 1 turns at rotor 1's speed by convention.
+                ratio[i] = 1.0
+        return np.array(ratio)
+
+    # ------------------------------------------------------------------ matrices
+    def _assemble_constant(self):
+        n = self.n
+        M = np.zeros((n, n))
+        K = np.zeros((n, n))
+        C = np.zeros((n, n))
+        Gr = [np.zeros((n, n)) for _ in self.train.rotors]
+        for a, b, el in self._elements:
+            idx = np.r_[NDOF * a:NDOF * a + NDOF, NDOF * b:NDOF * b + NDOF]
+            ix = np.ix_(idx, idx)
+            K[ix] += el.stiffness()
+            M[ix] += el.mass()
+            Gr[self.nodes[a].rotor][ix] += el.gyroscopic()
+        self.K_shaft = K.copy()
+        for rotor in self.train.rotors:
+            for dk in rotor.disks:
+                disk = RigidDisk(dk.mass, dk.Jd, dk.Jp)
+                i = NDOF * self._node_index[dk.node]
+                ix = np.ix_(range(i, i + NDOF), range(i, i + NDOF))
+                M[ix] += disk.mass_matrix()
+                Gr[self.nodes[i // NDOF].rotor][ix] += disk.gyroscopic()
+        for m, geo in self.meshes:
+            if m.stiffness is None:
+                continue
+            v, idx = self.mesh_vector(m, geo)
+            K[np.ix_(idx, idx)] += m.stiffness * np.outer(v, v)
+            C[np.ix_(idx, idx)] += m.damping * np.outer(v, v)
+        for sup in self.supports:
+            sup.add_constant(K, C)
+        self.M, self.K0, self.C0, self.G_unit = M, K, C, Gr
+
+    def mesh_vector(self, m, geo: MeshGeometry):
+        """Line-of-action vector and its full DOF indices (x1 y1 z1 th1 x2 y2 z2 th2)."""
+        idx = [self.dof(m.gear1, d) for d in ("x", "y", "z", "theta")]
+        idx += [self.dof(m.gear2, d) for d in ("x", "y", "z", "theta")]
+        return geo.line_of_action(), idx
+
+    def rotor_speeds(self, speed: float) -> np.ndarray:
+        """Speed of every rotor [rad/s] for rotor-1 speed ``speed`` [rad/s]."""
+        return self.ratios * speed
+
+    def gyroscopic(self, speed: float) -> np.ndarray:
+        G = np.zeros((self.n, self.n))
+        for Gi, w in zip(self.G_unit, self.rotor_speeds(speed)):
+            G += w * Gi
+        return G
+
+    def matrices(self, speed: float, whirl: float | None = None):
+        """Full M, C, G, K [SI] at rotor-1 speed ``speed`` [rad/s].
+
+        Speed-dependent bearings are evaluated at the speed of the rotor they support; tilting-pad
+        bearings are condensed at whirl frequency ``whirl`` (default: synchronous).
+        """
+        K = self.K0.copy()
+        C = self.C0.copy()
+        for sup in self.supports:
+            sup.add_speed_dependent(K, C, self.rotor_speeds(speed), whirl)
+        return self.M, C, self.gyroscopic(speed), K
+
+    # ------------------------------------------------------------------ constraints
+    @cached_property
+    def fixed_dofs(self) -> list[int]:
+        out = set()
+        for sup in self.supports:
+            out.update(sup.fixed_dofs())
+        return sorted(out)
+
+    @cached_property
+    def T(self) -> np.ndarray:
+        """Constraint transform, q = T q_r (n x n_r)."""
+        fixed = set(self.fixed_dofs)
+        rows, dep = [], []
+        for m, geo in self.meshes:
+            if m.stiffness is not None:
+                continue
+            v, idx = self.mesh_vector(m, geo)
+            row = np.zeros(self.n)
+            row[idx] = v
+            rows.append(row)
+            dep_dof = self.dof(m.gear2, "theta")
+            if dep_dof in fixed:
+                raise BevelRotorError(
+                    f"meshes: node {m.gear2!r} theta is rigidly supported, but a rigid mesh eliminates it")
+            if dep_dof in dep:
+                raise BevelRotorError(f"meshes: node {m.gear2!r} is the driven gear of two rigid meshes")
+            dep.append(dep_dof)
+        indep = [i for i in range(self.n) if i not in fixed and i not in dep]
+        T = np.zeros((self.n, len(indep)))
+        T[indep, np.arange(len(indep))] = 1.0
+        if rows:
+            Cc = np.array(rows)
+            Cd = Cc[:, dep]
+            if np.linalg.cond(Cd) > 1e12:
+                raise BevelRotorError("meshes: the rigid mesh constraints are not independent")
+            T[dep, :] = -np.linalg.solve(Cd, Cc[:, indep])
+        self.independent_dofs = indep
+        return T
+
+    @property
+    def n_reduced(self) -> int:
+        return self.T.shape[1]
+
+    def reduced(self, speed: float, whirl: float | None = None) -> Reduced:
+        M, C, G, K = self.matrices(speed, whirl)
+        T = self.T
+        return Reduced(T.T @ M @ T, T.T @ C @ T, T.T @ G @ T, T.T @ K @ T, T, speed)
+
+    # ------------------------------------------------------------------ statics
+    def gravity_loads(self) -> dict:
+        """Static vertical load [N] carried by each lateral support node, from gravity statics.
+
+        Each rotor is solved on its own in its y-z plane (shaft and disk weights, consistent
+        nodal loads), pinned in y at its lateral support nodes; the reactions are the loads.
+        Gear forces are not included (the paper gives no transmitted torque).
+        """
+        g = self.train.gravity
+        loads = {}
+        for r, rotor in enumerate(self.train.rotors):
+            sup_nodes = sorted({s.node for s in self.supports if s.lateral and self.rotor_of(s.node) == r},
+                               key=lambda lab: self._node_index[lab])
+            if not sup_nodes:
+                continue
+            if len(sup_nodes) < 2:
+                raise BevelRotorError(
+                    f"rotor {rotor.name!r}: gravity statics needs two lateral supports; give the bearing 'load'")
+            dofs = [NDOF * i + d for i, nd in enumerate(self.nodes) if nd.rotor == r
+                    for d in (_DIR_INDEX["y"], _DIR_INDEX["phi"])]
+            Kp = self.K_shaft[np.ix_(dofs, dofs)]
+            Mp = self.M[np.ix_(dofs, dofs)]
+            ey = np.array([1.0 if i % 2 == 0 else 0.0 for i in range(len(dofs))])
+            f = -g * Mp @ ey
+            fixed = [dofs.index(self.dof(lab, "y")) for lab in sup_nodes]
+            free = [i for i in range(len(dofs)) if i not in fixed]
+            u = np.zeros(len(dofs))
+            u[free] = linalg.solve(Kp[np.ix_(free, free)], f[free], assume_a="sym")
+            reaction = Kp @ u - f
+            for lab, i in zip(sup_nodes, fixed):
+                loads[lab] = float(reaction[i])
+        return loads
+
+    # ------------------------------------------------------------------ output helpers
+    def node_dofs(self, label) -> dict[str, int]:
+        return {d: self.dof(label, d) for d in DIRECTIONS}
+
+    def summary(self) -> dict:
+        return {
+            "nodes": len(self.nodes),
+            "user_nodes": sum(nd.user for nd in self.nodes),
+            "dof_full": self.n,
+            "dof_after_mesh": self.n - sum(1 for m, _ in self.meshes if m.stiffness is None),
+            "dof_reduced": self.n_reduced,
+            "fixed_dofs": len(self.fixed_dofs),
+            "speed_ratios": [float(r) for r in self.ratios],
+        }
