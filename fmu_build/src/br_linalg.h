@@ -1,0 +1,68 @@
+/*
+ * br_linalg.h - small dense linear algebra for the bevelrotor LTI FMU.
+ *
+ * Hand-written, model-independent C99, no external libraries and no libm calls
+ * (so the shared library has no dependency beyond libc).
+ *
+ * All matrices are dense, row-major, double precision.  Element (i, j) of a matrix
+ * with leading dimension ld is M[i*ld + j].
+ */
+#ifndef BR_LINALG_H
+#define BR_LINALG_H
+
+#include <stddef.h>
+
+#if defined(__GNUC__) && !defined(_WIN32)
+#define BR_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define BR_INTERNAL
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Number of doubles of workspace br_expm needs for an N x N matrix. */
+BR_INTERNAL size_t br_expm_work_size(size_t N);
+
+/*
+ * E = expm(scale * M) for an N x N matrix M (row-major, leading dimension N).
+ *
+ * Scaling and squaring with diagonal Pade approximants of degree 3, 5, 7, 9 or 13
+ * chosen from the 1-norm (Higham, SIAM J. Matrix Anal. Appl. 26(4), 2005,
+ * Algorithm 2.3).  The Pade denominator system is solved by Gaussian elimination
+ * with partial pivoting.  work must hold br_expm_work_size(N) doubles; E must not
+ * alias M or work.  Optionally returns the number of squarings in *squarings.
+ *
+ * Returns 0 on success, 1 if the input contains NaN/Inf, 2 if the Pade
+ * denominator is singular (cannot happen for finite input in exact arithmetic),
+ * 3 if the result is not finite (overflow).
+ */
+BR_INTERNAL int br_expm(size_t N, const double *M, double scale, double *E, double *work,
+                        int *squarings);
+
+/* y = M x, with M rows x cols, leading dimension ld (>= cols).  y must not alias x. */
+BR_INTERNAL void br_matvec(size_t rows, size_t cols, size_t ld, const double *M,
+                           const double *x, double *y);
+
+/* C = A * B for N x N matrices (leading dimension N).  C must not alias A or B. */
+BR_INTERNAL void br_matmul(size_t N, const double *A, const double *B, double *C);
+
+/* 1-norm (maximum absolute column sum) of an N x N matrix. */
+BR_INTERNAL double br_norm1(size_t N, const double *A);
+
+/*
+ * Solve P X = Q in place for N x N P and Q (Gaussian elimination with partial
+ * pivoting, P is overwritten by its factors, Q by the solution X).
+ * Returns 0 on success, nonzero if P is (numerically) singular.
+ */
+BR_INTERNAL int br_solve(size_t N, double *P, double *Q);
+
+/* 1 if all n values are finite, else 0. */
+BR_INTERNAL int br_all_finite(size_t n, const double *v);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* BR_LINALG_H */

@@ -1,0 +1,186 @@
+"""Campbell diagram data and critical speeds.
+
+Definition (as reported everywhere in bevelrotor): a critical speed of order N is a rotor-1 speed
+Omega at which a damped natural frequency of a flexible mode equals N * Omega. Gyroscopic
+effects and speed-dependent bearings are included (the matrices are rebuilt at every speed);
+rigid-body (zero-frequency) modes are split off and never count. Forward and backward whirl
+crossings both count (the paper's Table 2 is only reproducible that way); each critical speed
+carries its whirl (+1 forward, -1 backward) and direction shares so the user can filter.
+
+Root finding: the k-th smallest natural frequency omega_(k)(Omega) is a continuous function of
+speed even where two curves cross, so every intersection of the curve family with the line
+N * Omega is a sign change of some f_k(Omega) = omega_(k)(Omega) - N Omega. Sign changes are
+bracketed on a speed grid and refined with Brent's method.
+
+For an undamped system with speed-independent supports the same speeds follow from one linear
+eigenproblem, K v = Omega^2 (N^2 M - j N G_1) v (G = Omega G_1): :func:`critical_speeds_direct`,
+used as an independent check.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg, optimize
+
+from bevelrotor.analysis.modal import GROUPS, eigenvalues, modes, split_rigid
+
+
+@dataclass
+class Campbell:
+    """Natural frequencies against rotor-1 speed.
+
+    Attributes
+    ----------
+    speeds : ndarray (s,)  rotor-1 speed [rad/s]
+    frequency : ndarray (s, k)  damped natural frequencies, ascending per speed [rad/s]
+    damping_ratio, whirl : ndarray (s, k)
+    shares : ndarray (s, k, 4)  lateral x / lateral y / axial / torsional shares
+    """
+
+    speeds: np.ndarray
+    frequency: np.ndarray
+    damping_ratio: np.ndarray
+    whirl: np.ndarray
+    shares: np.ndarray
+
+
+def _sorted_frequencies(model, speed, nmodes):
+    lam = eigenvalues(model, speed)
+    f = np.sort(lam.imag[lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)])
+    if nmodes is None:
+        return f
+    if len(f) < nmodes:
+        f = np.r_[f, np.full(nmodes - len(f), np.inf)]
+    return f[:nmodes]
+
+
+def campbell(model, speeds, nmodes: int | None = None, progress=None) -> Campbell:
+    """Campbell diagram data over ``speeds`` [rad/s of rotor 1]."""
+    speeds = np.asarray(speeds, dtype=float)
+    rows = []
+    for i, s in enumerate(speeds):
+        rows.append(modes(model, s, shapes=False))
+        if progress:
+            progress(i + 1, len(speeds))
+    k = min(len(r) for r in rows) if nmodes is None else nmodes
+    freq = np.array([r.frequency[:k] for r in rows])
+    return Campbell(
+        speeds,
+        freq,
+        np.array([r.damping_ratio[:k] for r in rows]),
+        np.array([r.whirl[:k] for r in rows]),
+        np.array([r.shares[:k] for r in rows]),
+    )
+
+
+@dataclass
+class CriticalSpeed:
+    """One critical speed: rotor-1 speed [rad/s], mode frequency [rad/s], whirl, shares."""
+
+    speed: float
+    frequency: float
+    order: int
+    whirl: float
+    shares: np.ndarray
+    damping_ratio: float
+
+    @property
+    def rpm(self) -> float:
+        return self.speed * 30.0 / np.pi
+
+    @property
+    def direction(self) -> str:
+        return GROUPS[int(np.argmax(self.shares))]
+
+    def as_dict(self) -> dict:
+        return {
+            "speed_rpm": self.rpm,
+            "frequency_hz": self.frequency / (2 * np.pi),
+            "order": self.order,
+            "whirl": "forward" if self.whirl > 0.05 else ("backward" if self.whirl < -0.05 else "planar"),
+            "whirl_index": float(self.whirl),
+            "shares": dict(zip(GROUPS, map(float, self.shares))),
+            "dominant": self.direction,
+            "damping_ratio": float(self.damping_ratio),
+        }
+
+
+def critical_speeds(model, order: int = 1, count: int | None = None, speed_max: float | None = None,
+                    samples: int = 241, xtol: float = 1e-4, progress=None) -> list[CriticalSpeed]:
+    """Critical speeds of order ``order`` in (0, speed_max] [rad/s], ascending.
+
+    Parameters
+    ----------
+    order : int
+        N: the excitation frequency is N times rotor-1 speed.
+    count : int, optional
+        Stop after this many (the grid still spans ``speed_max``).
+    speed_max : float, optional
+        Upper end of the search [rad/s]; default: 1.25 x the highest standstill frequency below
+        which ``count`` modes lie (or all modes) divided by N.
+    samples : int
+        Grid points for bracketing.
+    """
+    if order < 1:
+        raise ValueError("order must be >= 1")
+    f0 = _sorted_frequencies(model, 0.0, None)
+    f0 = f0[np.isfinite(f0)]
+    if speed_max is None:
+        top = f0[min(len(f0), (count or len(f0)) + 6) - 1]
+        speed_max = 1.6 * top / order
+    nmodes = int(np.searchsorted(f0, 3.0 * order * speed_max)) + 4
+    nmodes = min(nmodes, len(f0))
+    grid = np.linspace(0.0, speed_max, samples)
+    # Walk the grid upwards and stop as soon as ``count`` crossings lie below the current point:
+    # the higher grid cells cannot hold a lower root.
+    roots = []
+    prev = _sorted_frequencies(model, grid[0], nmodes) - order * grid[0]
+    for i in range(1, len(grid)):
+        cur = _sorted_frequencies(model, grid[i], nmodes) - order * grid[i]
+        if progress:
+            progress(i + 1, len(grid))
+        for k in range(nmodes):
+            a, b = prev[k], cur[k]
+            if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0 or a == b:
+                continue
+            fun = lambda s, k=k: _sorted_frequencies(model, s, nmodes)[k] - order * s
+            roots.append(optimize.brentq(fun, grid[i - 1], grid[i], xtol=xtol, rtol=1e-12))
+        prev = cur
+        if count and len(roots) >= count:
+            break
+    roots = np.sort(np.array(roots))
+    if len(roots):
+        keep = np.r_[True, np.diff(roots) > 1e-7 * np.maximum(roots[1:], 1.0)]
+        roots = roots[keep]
+    out = []
+    for r in roots[: count if count else None]:
+        md = modes(model, r, shapes=False)
+        k = int(np.argmin(np.abs(md.frequency - order * r)))
+        out.append(CriticalSpeed(float(r), float(md.frequency[k]), order, float(md.whirl[k]),
+                                 md.shares[k].copy(), float(md.damping_ratio[k])))
+    return out
+
+
+def critical_speeds_direct(model, order: int = 1) -> np.ndarray:
+    """Critical speeds [rad/s] of an undamped model with speed-independent supports, exactly.
+
+    Solves K v = Omega^2 (N^2 M - j N G_1) v on the flexible subspace; returns the positive real
+    roots Omega, ascending. Raises ValueError if the model has damping.
+    """
+    red0 = model.reduced(0.0)
+    red1 = model.reduced(1.0)
+    if np.any(red0.C) or np.any(red1.C):
+        raise ValueError("critical_speeds_direct needs an undamped model")
+    if not np.allclose(red0.K, red1.K):
+        raise ValueError("critical_speeds_direct needs speed-independent supports")
+    G1 = red1.G
+    sp = split_rigid(red0.M, G1, red0.K)
+    Q = sp.Q
+    K = Q.T @ red0.K @ Q
+    B = Q.T @ (order**2 * red0.M - 1j * order * G1) @ Q
+    mu = linalg.eigvals(K, B)
+    mu = mu[np.isfinite(mu)]
+    mu = mu[(np.abs(mu.imag) < 1e-8 * np.abs(mu)) & (mu.real > 0)]
+    return np.sort(np.sqrt(mu.real))

@@ -1,0 +1,115 @@
+"""Steady-state harmonic response, the paper's eqs. (14)-(17).
+
+With Q = Re(Q_c e^{j w t}) the steady response is q = Re(q_c e^{j w t}) where
+
+    (K - w^2 M + j w (C + G)) q_c = Q_c,
+
+solved on the reduced coordinates (q_c = T q_rc, Q_rc = T^T Q_c) by LU. The paper writes the
+same equation split into real and imaginary parts, eq. (16); :func:`solve_real_form` solves that
+block form literally and the tests check that both agree. Rigid-body modes need no special care
+here: at w > 0 a free twist simply responds as -Q/(J w^2).
+
+Excitations (the frequency follows the speed of the rotor carrying the node):
+
+* unbalance m*e at a node: a force of magnitude m e Omega_i^2 rotating with the rotor,
+  F_x = F cos(Omega_i t + phase), F_y = F sin(Omega_i t + phase): X = F e^{j phase}, Y = -j X.
+* torque, eq. (18): M = M0 sin(n Omega_i t) on the node's theta: Q_theta = -j M0, w = n Omega_i.
+
+Amplitudes (eq. (17) and its orbit extension): lateral = major semi-axis of the x-y orbit
+ellipse (largest singular value of [[Re X, -Im X], [Re Y, -Im Y]]), plus |X| and |Y|;
+axial = |Z|; torsional = |Theta|.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+
+@dataclass
+class Excitation:
+    """Complex force amplitudes on full DOFs at one frequency."""
+
+    Q: np.ndarray  # (n_full,) complex [N or N m]
+    omega: float  # [rad/s]
+
+
+def unbalance(model, node, mass_eccentricity: float, speed: float, phase: float = 0.0) -> Excitation:
+    """Rotating unbalance force at ``node``; ``mass_eccentricity`` m*e [kg m]; speed of rotor 1 [rad/s]."""
+    w = float(model.rotor_speeds(speed)[model.rotor_of(node)])
+    F = mass_eccentricity * w**2 * np.exp(1j * phase)
+    Q = np.zeros(model.n, complex)
+    Q[model.dof(node, "x")] = F
+    Q[model.dof(node, "y")] = -1j * F
+    return Excitation(Q, w)
+
+
+def torque(model, node, amplitude: float, order: int, speed: float) -> Excitation:
+    """Torque M0 sin(n Omega_i t) on ``node``'s theta, eq. (18)."""
+    w = order * float(model.rotor_speeds(speed)[model.rotor_of(node)])
+    Q = np.zeros(model.n, complex)
+    Q[model.dof(node, "theta")] = -1j * amplitude
+    return Excitation(Q, w)
+
+
+def dynamic_matrix(model, speed: float, omega: float):
+    red = model.reduced(speed, whirl=omega)
+    return red.K - omega**2 * red.M + 1j * omega * (red.C + red.G), red
+
+
+def response(model, speed: float, exc: Excitation) -> np.ndarray:
+    """Complex full-coordinate response q_c (n_full,) at rotor-1 speed ``speed`` [rad/s]."""
+    Z, red = dynamic_matrix(model, speed, exc.omega)
+    qr = linalg.solve(Z, red.T.T @ exc.Q)
+    return red.T @ qr
+
+
+def solve_real_form(model, speed: float, exc: Excitation) -> np.ndarray:
+    """The paper's eq. (16) solved literally (real 2n block system); returns q_c."""
+    red = model.reduced(speed, whirl=exc.omega)
+    w = exc.omega
+    A = red.K - red.M * w**2
+    B = (red.G + red.C) * w
+    Qr = red.T.T @ exc.Q
+    big = np.block([[A, -B], [B, A]])
+    sol = linalg.solve(big, np.r_[Qr.real, Qr.imag])
+    n = A.shape[0]
+    return red.T @ (sol[:n] + 1j * sol[n:])
+
+
+def orbit_major(X, Y):
+    """Major semi-axis of the ellipse traced by (Re X e^{jwt}, Re Y e^{jwt})."""
+    X = np.asarray(X)
+    Y = np.asarray(Y)
+    a = np.abs(X) ** 2 + np.abs(Y) ** 2
+    b = np.abs(X**2 + Y**2)
+    return np.sqrt((a + b) / 2)
+
+
+def amplitudes(model, q: np.ndarray, nodes) -> list[dict]:
+    """Per node: lateral (major semi-axis), x, y, axial [m]; torsional [rad]."""
+    out = []
+    for nd in nodes:
+        X = q[model.dof(nd, "x")]
+        Y = q[model.dof(nd, "y")]
+        out.append({
+            "node": nd,
+            "lateral": float(orbit_major(X, Y)),
+            "x": float(abs(X)),
+            "y": float(abs(Y)),
+            "axial": float(abs(q[model.dof(nd, "z")])),
+            "torsional": float(abs(q[model.dof(nd, "theta")])),
+        })
+    return out
+
+
+def sweep(model, speeds, make_excitation, nodes, progress=None) -> list[list[dict]]:
+    """Amplitudes at ``nodes`` for each speed; ``make_excitation(speed) -> Excitation``."""
+    rows = []
+    for i, s in enumerate(speeds):
+        rows.append(amplitudes(model, response(model, s, make_excitation(s)), nodes))
+        if progress:
+            progress(i + 1, len(speeds))
+    return rows

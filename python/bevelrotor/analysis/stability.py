@@ -1,0 +1,90 @@
+"""Stability threshold speed on speed-dependent (oil-film) bearings.
+
+Definition: the threshold speed is the lowest rotor-1 speed in the searched range at which the
+largest real part of the flexible eigenvalues turns positive, with every bearing's coefficients
+re-evaluated at its own rotor's speed (tilting pads condensed synchronously). The largest real
+part is continuous in speed: a sign change is bracketed on a grid and refined by Brent's method
+to ``xtol`` (default 0.01 rad/s, about 0.1 rpm, well inside the 1 rpm requirement).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+from bevelrotor.analysis.modal import eigenvalues, modes
+
+
+@dataclass
+class Threshold:
+    """Result of a threshold search.
+
+    Attributes
+    ----------
+    speed : float or None
+        Threshold [rad/s of rotor 1]; None when stable over the whole range.
+    range : (float, float)
+        Searched range [rad/s].
+    whirl_frequency : float or None
+        Frequency of the mode going unstable at onset [rad/s].
+    whirl_ratio : float or None
+        whirl_frequency / speed of the rotor it whirls most on ... reported against rotor 1.
+    unstable_at_start : bool
+        True when already unstable at the lowest speed of the range.
+    bracket : (float, float) or None
+        Final Brent bracket [rad/s].
+    """
+
+    speed: float | None
+    range: tuple
+    whirl_frequency: float | None = None
+    whirl_ratio: float | None = None
+    unstable_at_start: bool = False
+    bracket: tuple | None = None
+
+    @property
+    def rpm(self):
+        return None if self.speed is None else self.speed * 30 / np.pi
+
+    def describe(self) -> str:
+        lo, hi = (r * 30 / np.pi for r in self.range)
+        if self.unstable_at_start:
+            return f"unstable already at {lo:.0f} rpm"
+        if self.speed is None:
+            return f"stable up to {hi:.0f} rpm"
+        return f"threshold {self.rpm:.1f} rpm (whirl {self.whirl_frequency / (2 * np.pi):.2f} Hz)"
+
+
+def max_real_part(model, speed: float) -> float:
+    """Largest real part of the flexible eigenvalues at ``speed`` [1/s]."""
+    return float(np.max(eigenvalues(model, speed).real))
+
+
+def threshold_speed(model, speed_range, samples: int = 60, xtol: float = 1e-2, progress=None) -> Threshold:
+    """Lowest speed in ``speed_range`` [rad/s] where the system turns unstable."""
+    lo, hi = map(float, speed_range)
+    grid = np.linspace(lo, hi, samples)
+    prev = max_real_part(model, grid[0])
+    if progress:
+        progress(1, samples)
+    if prev > 0:
+        return Threshold(lo, (lo, hi), unstable_at_start=True)
+    for i in range(1, samples):
+        cur = max_real_part(model, grid[i])
+        if progress:
+            progress(i + 1, samples)
+        if cur > 0:
+            a, b = grid[i - 1], grid[i]
+            r = optimize.brentq(lambda s: max_real_part(model, s), a, b, xtol=xtol, rtol=1e-12)
+            md = modes(model, r + xtol, shapes=False)
+            k = int(np.argmax(md.eigenvalues.real))
+            wf = float(abs(md.eigenvalues[k].imag))
+            return Threshold(float(r), (lo, hi), wf, wf / r if r > 0 else None, False, (a, b))
+    return Threshold(None, (lo, hi))
+
+
+def stability_curve(model, speeds) -> np.ndarray:
+    """Largest real part [1/s] at each speed [rad/s] (for plots)."""
+    return np.array([max_real_part(model, s) for s in speeds])

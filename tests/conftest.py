@@ -1,0 +1,1 @@
+import bevelrotor  # noqa: F401  (sets single-threaded BLAS before numpy loads)
