@@ -34,7 +34,7 @@ from bevelrotor import BevelRotorError
 #: Tolerances used by :func:`simulate_modelica` unless told otherwise (rumoca's own: 1e-6 / 1e-6).
 DEFAULT_RTOL = 1e-10
 DEFAULT_ATOL = 1e-12
-DEFAULT_SOLVER = "bdf"
+DEFAULT_SOLVER = "rk-like"
 
 
 def _rumoca():

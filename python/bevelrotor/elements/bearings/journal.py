@@ -64,6 +64,7 @@ the coefficients depend on ``|W|`` only.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -221,6 +222,12 @@ def positive_film_arcs(a_sin, b_cos, start, stop):
     return arcs
 
 
+@functools.lru_cache(maxsize=16)
+def _leggauss(n):
+    # Cached: computing the nodes costs more than a whole film integral.
+    return np.polynomial.legendre.leggauss(n)
+
+
 def composite_gauss(arcs, n_panels=_N_PANELS, n_gauss=_N_GAUSS):
     """Nodes and weights of composite Gauss-Legendre rules over a list of intervals.
 
@@ -238,7 +245,7 @@ def composite_gauss(arcs, n_panels=_N_PANELS, n_gauss=_N_GAUSS):
     """
     if not arcs:
         return np.zeros(0), np.zeros(0)
-    xg, wg = np.polynomial.legendre.leggauss(n_gauss)
+    xg, wg = _leggauss(int(n_gauss))
     nodes, weights = [], []
     for lo, hi in arcs:
         edges = np.linspace(lo, hi, n_panels + 1)

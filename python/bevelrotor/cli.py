@@ -1,0 +1,342 @@
+"""The ``bevelrotor`` command.
+
+Speeds on the command line and in the output are r.p.m. of rotor 1 (labelled); everything
+inside is SI. A user's mistake prints one line ``bevelrotor: error: ...`` and exits with
+status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import bevelrotor  # noqa: F401  (single-threaded BLAS before numpy)
+import numpy as np
+
+from bevelrotor import BevelRotorError
+from bevelrotor.progress import Progress
+from bevelrotor.tables import TITLES, csv_table, markdown_table, paper_table_rows, text_table
+
+RPM = np.pi / 30.0
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        raise BevelRotorError(message)
+
+
+def _speeds(text: str, what: str = "--speeds"):
+    """START:STOP:COUNT in rpm -> array [rad/s]."""
+    parts = text.split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise BevelRotorError(f"{what} {text!r}: expected START:STOP:COUNT in rpm, e.g. 0:5000:101") from None
+    if not (math.isfinite(a) and math.isfinite(b)) or a < 0 or b <= a or n < 2:
+        raise BevelRotorError(f"{what} {text!r}: need 0 <= START < STOP and COUNT >= 2")
+    return np.linspace(a, b, n) * RPM
+
+
+def _range(text: str, what="--range"):
+    parts = text.split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        a, b = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise BevelRotorError(f"{what} {text!r}: expected START:STOP in rpm, e.g. 100:30000") from None
+    if not (math.isfinite(a) and math.isfinite(b)) or a < 0 or b <= a:
+        raise BevelRotorError(f"{what} {text!r}: need 0 <= START < STOP")
+    return a * RPM, b * RPM
+
+
+def _positive_speed(v: float, what="--speed") -> float:
+    if not math.isfinite(v) or v < 0:
+        raise BevelRotorError(f"{what} {v}: must be a finite speed >= 0 rpm")
+    return v * RPM
+
+
+def _load(args):
+    from bevelrotor.scenario import load_scenario
+    from bevelrotor.system import RotorTrain
+
+    sc = load_scenario(args.scenario, args.set or [])
+    return sc, RotorTrain(sc.train)
+
+
+def _emit(args, data, text: str):
+    if args.json:
+        print(json.dumps(data, indent=2, default=_jsonable))
+    else:
+        print(text)
+
+
+def _jsonable(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)
+
+
+def _progress(args, label, total):
+    return Progress(label, total, quiet=getattr(args, "quiet", False))
+
+
+# ------------------------------------------------------------------ subcommands
+def cmd_info(args):
+    from bevelrotor.elements.supports import OilFilmBearing
+
+    sc, model = _load(args)
+    speed = args.speed * RPM if args.speed is not None else (sc.analysis.get("speed") or 0.0)
+    summ = model.summary()
+    meshes = [{"gear1": m.gear1, "gear2": m.gear2, **{k: float(v) for k, v in geo.coefficients().items()},
+               "speed_ratio": float(geo.ratio)} for m, geo in model.meshes]
+    loads = model.gravity_loads() if any(s.lateral for s in model.supports) else {}
+    bearings = []
+    for s in model.supports:
+        row = {"node": s.node, "kind": s.kind, "support": s.describe()}
+        if s.node in loads and s.lateral:
+            row["gravity_load_N"] = loads[s.node]
+        if isinstance(s, OilFilmBearing):
+            rs = model.rotor_speeds(speed)
+            row["load_N"] = s.load
+            row.update(s.static_state(rs))
+            K, C = s.coefficients(rs)
+            row["K_N_per_m"] = np.asarray(K).tolist()
+            row["C_Ns_per_m"] = np.asarray(C).tolist()
+        bearings.append(row)
+    data = {"scenario": sc.name, "speed_rpm": speed / RPM, **summ, "meshes": meshes, "supports": bearings}
+    lines = [f"scenario {sc.name}: {sc.description}",
+             f"nodes {summ['nodes']} ({summ['user_nodes']} user), DOF full {summ['dof_full']}, "
+             f"after mesh constraints {summ['dof_after_mesh']}, after supports {summ['dof_reduced']}",
+             "rotor speed ratios: " + ", ".join(f"{r.name} {x:.6g}" for r, x in zip(sc.train.rotors, model.ratios))]
+    for m in meshes:
+        lines.append(f"mesh {m['gear1']}-{m['gear2']}: " + ", ".join(
+            f"{k}={m[k]:.6g}" for k in ("a1", "b1", "c1", "d1", "a2", "b2", "c2", "d2")))
+    lines.append(f"supports (bearing data at {speed / RPM:.0f} rpm of rotor 1):")
+    for b in bearings:
+        extra = ""
+        if "load_N" in b:
+            extra = f"  load {b['load_N']:.1f} N"
+            if "eccentricity" in b:
+                extra += f", eccentricity {b['eccentricity']:.4f}, attitude {b['attitude_deg']:.1f} deg"
+            K = np.array(b["K_N_per_m"])
+            extra += f", Kxx {K[0, 0]:.3e} Kyy {K[1, 1]:.3e} N/m"
+        elif "gravity_load_N" in b:
+            extra = f"  gravity load {b['gravity_load_N']:.1f} N"
+        lines.append(f"  {b['support']}{extra}")
+    _emit(args, data, "\n".join(lines))
+
+
+def cmd_modes(args):
+    from bevelrotor.analysis.modal import GROUPS, modes
+
+    sc, model = _load(args)
+    speed = _positive_speed(args.speed)
+    md = modes(model, speed, shapes=True)
+    k = min(args.count, len(md))
+    rows, out = [], []
+    for i in range(k):
+        w = md.whirl[i]
+        wh = "fwd" if w > 0.05 else ("bwd" if w < -0.05 else "-")
+        rows.append([i + 1, md.frequency[i] / (2 * np.pi), md.frequency[i] / RPM, md.damping_ratio[i],
+                     md.log_decrement[i], wh, *md.shares[i]])
+        out.append({"index": i + 1, "eigenvalue": [md.eigenvalues[i].real, md.eigenvalues[i].imag],
+                    "frequency_hz": md.frequency[i] / (2 * np.pi), "damping_ratio": md.damping_ratio[i],
+                    "log_decrement": md.log_decrement[i] if np.isfinite(md.log_decrement[i]) else None,
+                    "whirl": float(w), "shares": dict(zip(GROUPS, md.shares[i].tolist()))})
+    data = {"speed_rpm": args.speed, "rigid_body_modes": md.n_rigid, "modes": out}
+    text = text_table(["#", "f (Hz)", "f (rpm)", "zeta", "log dec", "whirl", "lat x", "lat y", "axial", "tors"], rows,
+                      f"modes at {args.speed:g} rpm of rotor 1 ({md.n_rigid} rigid-body modes split off)")
+    _emit(args, data, text)
+
+
+def cmd_critical(args):
+    from bevelrotor.analysis.critical import critical_speeds
+
+    sc, model = _load(args)
+    count = args.count or sc.analysis.get("critical_count") or 10
+    top = None if args.max is None else _positive_speed(args.max, "--max")
+    pr = _progress(args, "critical speeds", 1)
+    cs = critical_speeds(model, order=args.order, count=count, speed_max=top, progress=pr)
+    pr.close()
+    data = {"order": args.order, "critical_speeds": [c.as_dict() for c in cs]}
+    rows = [[i + 1, c.rpm, c.frequency / (2 * np.pi), c.as_dict()["whirl"], c.direction, *c.shares]
+            for i, c in enumerate(cs)]
+    _emit(args, data, text_table(["#", "speed (rpm)", "f (Hz)", "whirl", "dominant", "lat x", "lat y", "axial", "tors"],
+                                 rows, f"critical speeds of order {args.order} (rpm of rotor 1)"))
+
+
+def cmd_campbell(args):
+    from bevelrotor.analysis.critical import campbell
+
+    sc, model = _load(args)
+    speeds = _speeds(args.speeds)
+    pr = _progress(args, "campbell", len(speeds))
+    cb = campbell(model, speeds, nmodes=args.modes, progress=pr)
+    pr.close()
+    data = {"speeds_rpm": (cb.speeds / RPM).tolist(), "frequency_hz": (cb.frequency / (2 * np.pi)).tolist(),
+            "whirl": cb.whirl.tolist(), "damping_ratio": cb.damping_ratio.tolist()}
+    if args.plot:
+        from bevelrotor import plots
+
+        plots.campbell_figure(cb, args.plot)
+    rows = [[s / RPM, *(cb.frequency[i, :8] / (2 * np.pi))] for i, s in enumerate(cb.speeds)]
+    _emit(args, data, text_table(["speed (rpm)"] + [f"f{k + 1} (Hz)" for k in range(min(8, cb.frequency.shape[1]))],
+                                 rows, "Campbell diagram (lowest 8 modes)"))
+
+
+def cmd_stability(args):
+    from bevelrotor.analysis.stability import threshold_speed
+
+    sc, model = _load(args)
+    rng = _range(args.range) if args.range else (sc.analysis.get("speed_range") or (100 * RPM, 30000 * RPM))
+    pr = _progress(args, "stability", args.samples)
+    th = threshold_speed(model, rng, samples=args.samples, progress=pr)
+    pr.close()
+    data = {"threshold_rpm": th.rpm, "range_rpm": [rng[0] / RPM, rng[1] / RPM],
+            "whirl_frequency_hz": None if th.whirl_frequency is None else th.whirl_frequency / (2 * np.pi),
+            "whirl_ratio": th.whirl_ratio, "unstable_at_start": th.unstable_at_start, "summary": th.describe()}
+    _emit(args, data, th.describe())
+
+
+def cmd_response(args):
+    from bevelrotor.analysis import harmonic
+    from bevelrotor.paper import excitation
+
+    sc, model = _load(args)
+    nodes = sc.analysis["outputs"]
+    if (args.speed is None) == (args.speeds is None):
+        raise BevelRotorError("response: give exactly one of --speed RPM or --speeds START:STOP:COUNT")
+    speeds = np.array([_positive_speed(args.speed)]) if args.speed is not None else _speeds(args.speeds)
+    pr = _progress(args, "response", len(speeds))
+    rows = harmonic.sweep(model, speeds, lambda s: excitation(model, sc, args.excitation, s), nodes, progress=pr)
+    pr.close()
+    data = {"excitation": args.excitation, "units": {"lateral": "mm", "axial": "mm", "torsional": "rad"},
+            "points": [{"speed_rpm": s / RPM, "nodes": [
+                {"node": a["node"], "lateral_mm": a["lateral"] * 1e3, "x_mm": a["x"] * 1e3, "y_mm": a["y"] * 1e3,
+                 "axial_mm": a["axial"] * 1e3, "torsional_rad": a["torsional"]} for a in r]}
+                for s, r in zip(speeds, rows)]}
+    if args.plot:
+        from bevelrotor import plots
+
+        plots.response_figure(speeds, rows, nodes, args.plot, title=f"{args.excitation} response")
+    trows = []
+    for s, r in zip(speeds, rows):
+        for a in r:
+            trows.append([s / RPM, a["node"], a["lateral"] * 1e3, a["x"] * 1e3, a["y"] * 1e3, a["axial"] * 1e3,
+                          a["torsional"]])
+    _emit(args, data, text_table(["speed (rpm)", "node", "lateral (mm)", "x (mm)", "y (mm)", "axial (mm)",
+                                  "torsional (rad)"], trows, f"{args.excitation} response"))
+
+
+def cmd_paper(args):
+    from bevelrotor import paper
+
+    pr = _progress(args, "paper tables", paper.N_STEPS)
+    tables = paper.all_tables(progress=pr)
+    pr.close()
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "tables.json").write_text(json.dumps(tables, indent=2))
+        md = []
+        for key, val in tables.items():
+            h, rows = paper_table_rows(key, val)
+            (out / f"{key}.csv").write_text(csv_table(h, rows))
+            (out / f"{key}.md").write_text(f"{TITLES[key]}\n\n{markdown_table(h, rows)}\n")
+            md.append(f"## {TITLES[key]}\n\n{markdown_table(h, rows)}\n")
+        (out / "tables.md").write_text("\n".join(md))
+    if args.json:
+        print(json.dumps(tables, indent=2))
+    else:
+        for key, val in tables.items():
+            h, rows = paper_table_rows(key, val)
+            print(text_table(h, rows, TITLES[key]))
+            print()
+
+
+# ------------------------------------------------------------------ parser
+def build_parser():
+    p = _Parser(prog="bevelrotor", description="Dynamics of spiral-bevel-geared rotor-bearing trains. "
+                "Speeds are rpm of rotor 1.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def scen(sp):
+        sp.add_argument("scenario", help="scenario TOML file")
+        sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                        help="override a scenario value by dotted path (repeatable), e.g. meshes.0.spiral_angle_deg=20")
+        sp.add_argument("--json", action="store_true", help="machine-readable JSON output")
+        sp.add_argument("--quiet", action="store_true", help="no progress bar")
+        return sp
+
+    sp = scen(sub.add_parser("info", help="DOF count, mesh coefficients, bearing loads and eccentricities"))
+    sp.add_argument("--speed", type=float, help="rpm of rotor 1 for bearing data (default: analysis.speed_rpm)")
+    sp.set_defaults(func=cmd_info)
+    sp = scen(sub.add_parser("modes", help="complex modes at a speed"))
+    sp.add_argument("--speed", type=float, required=True, help="rpm of rotor 1")
+    sp.add_argument("--count", type=int, default=12, help="modes to list (default 12)")
+    sp.set_defaults(func=cmd_modes)
+    sp = scen(sub.add_parser("critical", help="critical speeds (forward and backward crossings)"))
+    sp.add_argument("--count", type=int, help="how many (default: analysis.critical_count)")
+    sp.add_argument("--order", type=int, default=1, help="N: excitation N x rotor-1 speed (default 1)")
+    sp.add_argument("--max", type=float, help="search up to this rpm")
+    sp.set_defaults(func=cmd_critical)
+    sp = scen(sub.add_parser("campbell", help="Campbell diagram data"))
+    sp.add_argument("--speeds", required=True, help="START:STOP:COUNT in rpm")
+    sp.add_argument("--modes", type=int, default=None, help="number of modes to keep")
+    sp.add_argument("--plot", help="write a PNG/SVG figure")
+    sp.set_defaults(func=cmd_campbell)
+    sp = scen(sub.add_parser("stability", help="stability threshold speed"))
+    sp.add_argument("--range", help="START:STOP in rpm (default: analysis.speed_range_rpm)")
+    sp.add_argument("--samples", type=int, default=60, help="bracketing grid points (default 60)")
+    sp.set_defaults(func=cmd_stability)
+    sp = scen(sub.add_parser("response", help="harmonic response, eqs. (16)-(17)"))
+    sp.add_argument("--excitation", choices=["unbalance", "torque"], required=True)
+    sp.add_argument("--speed", type=float, help="rpm of rotor 1")
+    sp.add_argument("--speeds", help="START:STOP:COUNT in rpm for a sweep")
+    sp.add_argument("--plot", help="write a PNG/SVG figure")
+    sp.set_defaults(func=cmd_response)
+    sp = sub.add_parser("paper", help="the paper's Tables 2-11, computed")
+    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--out", help="also write every table as CSV and Markdown into this folder")
+    sp.add_argument("--quiet", action="store_true")
+    sp.set_defaults(func=cmd_paper)
+    _register_extra(sub)
+    return p
+
+
+def _register_extra(sub):
+    """Subcommands contributed by other modules (export, simulate, crosscheck, study)."""
+    try:
+        from bevelrotor import cli_export
+    except ImportError:
+        return
+    cli_export.register(sub)
+
+
+def main(argv=None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        args.func(args)
+        return 0
+    except BevelRotorError as e:
+        msg = " ".join(str(e).split())
+        print(f"bevelrotor: error: {msg}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0
+    except KeyboardInterrupt:
+        print("bevelrotor: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
