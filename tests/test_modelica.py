@@ -7,8 +7,9 @@ rounding (~1e-13 here, ||A t|| <= 3.5e3).
 
 Tolerance: TOL = 1e-6 of each output's amplitude (max |y_ref|). Measured with rumoca 0.10.2
 (solver "rk-like", rtol 1e-10, atol 1e-12): ~1e-10 .. 4e-10; with "bdf" ~1e-8 .. 3e-8. TOL leaves
-a factor >= 30 over the worse solver, while a 0.1 % change of one matrix entry gives >= 1e-4
-(test_wrong_matrix_is_detected requires > 10 TOL).
+a factor >= 30 over the worse solver, while a 0.1 % change of one matrix entry gives 2e-5 (C) to
+2e-3 (A) (test_wrong_matrix_is_detected requires > 10 TOL). The exact reference agrees with
+scipy's DOP853 at rtol 1e-13 to <= 3e-13.
 """
 
 from __future__ import annotations
@@ -167,7 +168,9 @@ def test_dimension_mismatch_is_rejected(tmp_path):
     m = model_6x2x3()
     paths = write_modelica(m, tmp_path)
     src = paths["model"].read_text()
-    paths["model"].write_text(src.replace("nx = 6,", "nx = 5,", 1))
+    bad = src.replace("\n    nx = 6,\n", "\n    nx = 5,\n")
+    assert bad != src
+    paths["model"].write_text(bad)
     with pytest.raises(BevelRotorError):
         check_modelica(paths["model"], m.name)
 

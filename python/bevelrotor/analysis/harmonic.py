@@ -55,7 +55,10 @@ def torque(model, node, amplitude: float, order: int, speed: float) -> Excitatio
 
 
 def dynamic_matrix(model, speed: float, omega: float):
-    red = model.reduced(speed, whirl=omega)
+    # Bearing coefficients at the running speed (tilting pads condensed synchronously), as the
+    # paper's eight-coefficient model and as the eigenvalue analysis and the exported state
+    # space: one linear model, so time and frequency domain can be compared exactly.
+    red = model.reduced(speed)
     return red.K - omega**2 * red.M + 1j * omega * (red.C + red.G), red
 
 
@@ -68,7 +71,7 @@ def response(model, speed: float, exc: Excitation) -> np.ndarray:
 
 def solve_real_form(model, speed: float, exc: Excitation) -> np.ndarray:
     """The paper's eq. (16) solved literally (real 2n block system); returns q_c."""
-    red = model.reduced(speed, whirl=exc.omega)
+    red = model.reduced(speed)
     w = exc.omega
     A = red.K - red.M * w**2
     B = (red.G + red.C) * w
