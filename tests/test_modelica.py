@@ -134,7 +134,10 @@ def test_bad_arguments_are_rejected(tmp_path):
     with pytest.raises(BevelRotorError, match="no such input"):
         write_modelica(m, tmp_path, excitation_input="nope")
     bad = LinearModel("Bad", m.A, m.B, m.C, m.D, (Port("BevelRotor", "N.m"), Port("u2", "N.m")), m.outputs)
-    with pytest.raises(BevelRotorError, match="library package"):
+    with pytest.raises(BevelRotorError, match="reserved"):
+        write_modelica(bad, tmp_path)
+    bad = LinearModel("Bad", m.A, m.B, m.C, m.D, m.inputs, (Port("time", "s"), *m.outputs[1:]))
+    with pytest.raises(BevelRotorError, match="reserved"):
         write_modelica(bad, tmp_path)
     with pytest.raises(BevelRotorError, match="library not found"):
         write_modelica(m, tmp_path, library_dir=tmp_path / "missing")

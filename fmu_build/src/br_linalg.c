@@ -56,31 +56,7 @@ void br_matmul(size_t N, const double *A, const double *B, double *C)
 void br_matvec(size_t rows, size_t cols, size_t ld, const double *M, const double *x, double *y)
 {
     size_t i = 0, j;
-    /* eight rows at a time: eight independent accumulators hide the floating-point add
-     * latency (scalar code at -O2 is latency bound with fewer), x[j] is loaded once */
-    for (; i + 8 <= rows; i += 8) {
-        const double *r = M + i * ld;
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, s6 = 0.0, s7 = 0.0;
-        for (j = 0; j < cols; ++j) {
-            const double xj = x[j];
-            s0 += r[j] * xj;
-            s1 += r[ld + j] * xj;
-            s2 += r[2 * ld + j] * xj;
-            s3 += r[3 * ld + j] * xj;
-            s4 += r[4 * ld + j] * xj;
-            s5 += r[5 * ld + j] * xj;
-            s6 += r[6 * ld + j] * xj;
-            s7 += r[7 * ld + j] * xj;
-        }
-        y[i] = s0;
-        y[i + 1] = s1;
-        y[i + 2] = s2;
-        y[i + 3] = s3;
-        y[i + 4] = s4;
-        y[i + 5] = s5;
-        y[i + 6] = s6;
-        y[i + 7] = s7;
-    }
+    /* four rows at a time: independent accumulators, x[j] loaded once */
     for (; i + 4 <= rows; i += 4) {
         const double *r0 = M + i * ld;
         const double *r1 = r0 + ld;

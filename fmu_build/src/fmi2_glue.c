@@ -51,9 +51,14 @@ typedef char br_check_VR[(BR_ARRAY_LEN(MODEL_VR_KIND) >= (size_t)MODEL_NVR &&
                              ? 1
                              : -1];
 
-#define NX ((size_t)MODEL_NX)
-#define NU ((size_t)MODEL_NU)
-#define NY ((size_t)MODEL_NY)
+/* dimensions as objects, not macros: loops like "i < NX" then stay warning-free
+ * (-Wtype-limits) when a dimension is 0 (no inputs, no states) */
+static const size_t br_nx = (size_t)MODEL_NX;
+static const size_t br_nu = (size_t)MODEL_NU;
+static const size_t br_ny = (size_t)MODEL_NY;
+#define NX br_nx
+#define NU br_nu
+#define NY br_ny
 #define NAUG (NX + 2 * NU) /* size of the augmented matrix [[A B 0][0 0 I][0 0 0]] */
 
 /* relative tolerance for reusing the cached transition matrices */

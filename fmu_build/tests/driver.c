@@ -394,10 +394,7 @@ static void test_cs(const Api *api)
     rk4_reference(xr, u, du, 2 * h);
     CHECK(max_diff(NX, x1, xr) <= 1e-8 * (1.0 + max_abs(NX, xr)), "FOH vs RK4: %g",
           max_diff(NX, x1, xr));
-    if (NU > 0) {
-        get_x(api, c, x2);
-        CHECK(max_diff(NX, x1, x0) > 0.0, "FOH step did not move the state");
-    }
+    if (NU > 0 && NX > 0) CHECK(max_diff(NX, x1, x0) > 0.0, "FOH step did not move the state");
 
     /* outputs y = C x + D u at the communication point */
     t += 2 * h;

@@ -314,11 +314,9 @@ def build_parser():
 
 
 def _register_extra(sub):
-    """Subcommands contributed by other modules (export, simulate, crosscheck, study)."""
-    try:
-        from bevelrotor import cli_export
-    except ImportError:
-        return
+    """Subcommands that live in their own modules (export, simulate, crosscheck)."""
+    from bevelrotor import cli_export
+
     cli_export.register(sub)
 
 

@@ -35,6 +35,10 @@ from bevelrotor.export.description import LinearModel
 LIBRARY_PACKAGE = "BevelRotor"
 STATE_SPACE_BLOCK = "BevelRotor.Blocks.StateSpace"
 
+# Names that a port may not take because the generated text refers to them (built-in variable,
+# predefined types, functions used in the generated equations).
+_RESERVED = frozenset({"time", "Real", "Integer", "Boolean", "String", "sin", "zeros", LIBRARY_PACKAGE})
+
 
 def default_library_dir() -> Path:
     """Directory that contains the ``BevelRotor`` library package (repository ``modelica/``)."""
@@ -105,9 +109,12 @@ def _check_names(model: LinearModel) -> None:
     model.validate()
     ports = [p.name for p in (*model.inputs, *model.outputs)]
     for name in ports:
-        if name == LIBRARY_PACKAGE:
-            # a component called BevelRotor would shadow the library in name lookup
-            raise BevelRotorError(f"port name {name!r}: clashes with the Modelica library package")
+        if name in _RESERVED:
+            # e.g. a component called BevelRotor would shadow the library in name lookup
+            raise BevelRotorError(
+                f"port name {name!r}: reserved in the generated Modelica (library package, "
+                "built-in variable, predefined type or function)"
+            )
         if name == model.name:
             raise BevelRotorError(f"port name {name!r}: equals the model name")
     if model.name in (LIBRARY_PACKAGE, f"{LIBRARY_PACKAGE}_Test"):

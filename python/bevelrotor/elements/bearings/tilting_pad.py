@@ -275,6 +275,39 @@ class TiltingPadBearing:
                 f"effective = ({xe!r}, {ye!r}) m"
             )
 
+    def pad_film(self, k, x, y, tilt, speed, vx=0.0, vy=0.0, tilt_rate=0.0):
+        """Film force on the journal and film moment about the pivot of one pad.
+
+        Parameters
+        ----------
+        k : int
+            Pad index, ``0 <= k < pads`` (pivot angle ``pivot_angles[k]``).
+        x, y : float
+            Journal centre [m].
+        tilt : float
+            Pad tilt [rad].
+        speed : float
+            Spin speed [rad/s] (any finite value).
+        vx, vy : float, optional
+            Journal centre velocity [m/s].
+        tilt_rate : float, optional
+            Pad tilt rate [rad/s].
+
+        Returns
+        -------
+        force : ndarray, shape (2,)
+            [N].
+        moment : float
+            [N m], positive about +z.
+        """
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < self.pads:
+            raise BevelRotorError(f"{_WHO}: k must be a pad index in [0, {self.pads}) (got {k!r})")
+        vals = [check_finite(_WHO, n, v) for n, v in
+                (("x", x), ("y", y), ("tilt", tilt), ("speed", speed), ("vx", vx), ("vy", vy),
+                 ("tilt_rate", tilt_rate))]
+        force, moment = self._pad_film(int(k), *vals[:4], *vals[4:])
+        return force, float(moment)
+
     def pad_forces(self, x, y, tilts, speed, vx=0.0, vy=0.0, tilt_rates=None):
         """Film force of every pad on the journal and film moment about every pivot.
 

@@ -1,0 +1,205 @@
+"""``bevelrotor export | simulate | crosscheck``: the FMU / Modelica side of the command line."""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from bevelrotor import BevelRotorError
+from bevelrotor.tables import text_table
+
+RPM = np.pi / 30.0
+
+
+def _refuse_overwrite(path: Path, force: bool, what: str):
+    if path.exists() and not force:
+        raise BevelRotorError(f"{what} {path}: exists; pass --force to overwrite it")
+
+
+def _scenario_model(args):
+    from bevelrotor.scenario import load_scenario
+    from bevelrotor.system import RotorTrain
+
+    sc = load_scenario(args.scenario, args.set or [])
+    return sc, RotorTrain(sc.train)
+
+
+def _speed(v, what="--speed"):
+    if v is None or not math.isfinite(v) or v <= 0:
+        raise BevelRotorError(f"{what} {v}: must be a speed > 0 rpm")
+    return v * RPM
+
+
+def cmd_export(args):
+    from bevelrotor.export.fmu import build_fmu
+    from bevelrotor.export.modelica import write_modelica
+    from bevelrotor.export.statespace import from_scenario
+
+    if not args.fmu and not args.modelica:
+        raise BevelRotorError("export: give --fmu OUT.fmu and/or --modelica DIR")
+    sc, model = _scenario_model(args)
+    speed = _speed(args.speed)
+    lm = from_scenario(sc, model, speed)
+    tq = sc.excitations["torque"]
+    omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])
+    done = {"model": lm.name, "states": lm.nx, "inputs": [p.name for p in lm.inputs],
+            "outputs": [p.name for p in lm.outputs], "speed_rpm": args.speed}
+    if args.fmu:
+        out = Path(args.fmu)
+        _refuse_overwrite(out, args.force, "--fmu")
+        done["fmu"] = str(build_fmu(lm, out))
+    if args.modelica:
+        d = Path(args.modelica)
+        for f in (d / f"{lm.name}.mo", d / f"{lm.name}_Test.mo"):
+            _refuse_overwrite(f, args.force, "--modelica")
+        paths = write_modelica(lm, d, excitation_input=lm.inputs[0].name, amplitude=tq["amplitude"], omega=omega)
+        done["modelica"] = {k: str(v) for k, v in paths.items()} if isinstance(paths, dict) else str(paths)
+    if args.json:
+        print(json.dumps(done, indent=2))
+    else:
+        print(f"exported {lm.name}: {lm.nx} states, inputs {', '.join(done['inputs'])}; "
+              f"{len(done['outputs'])} outputs at {args.speed:g} rpm of rotor 1")
+        for k in ("fmu", "modelica"):
+            if k in done:
+                print(f"  {k}: {done[k]}")
+
+
+def cmd_simulate(args):
+    from bevelrotor.harness import runs, steady
+
+    src = Path(args.source)
+    speed = _speed(args.speed)
+    tmp = None
+    x0 = None
+    if src.suffix.lower() == ".fmu":
+        if not src.exists():
+            raise BevelRotorError(f"{src}: file not found")
+        if args.set:
+            raise BevelRotorError("--set applies to scenario files, not to an FMU")
+        from fmpy import read_model_description
+
+        md = read_model_description(str(src))
+        inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+        u_name = args.input or (inputs[0] if inputs else None)
+        if u_name not in inputs:
+            raise BevelRotorError(f"--input {u_name!r}: the FMU's inputs are {inputs}")
+        M0 = args.amplitude if args.amplitude is not None else 100.0
+        omega = args.order * speed
+        fmu_path = src
+    else:
+        from bevelrotor.export.fmu import build_fmu
+        from bevelrotor.export.statespace import from_scenario, steady_state_x0
+
+        args.scenario = str(src)
+        sc, model = _scenario_model(args)
+        lm = from_scenario(sc, model, speed)
+        tq = sc.excitations["torque"]
+        M0 = args.amplitude if args.amplitude is not None else tq["amplitude"]
+        omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])
+        u_name = lm.inputs[0].name
+        if not args.from_rest:
+            x0 = dict(zip(lm.state_names, steady_state_x0(lm, u_name, M0, omega)))
+        tmp = tempfile.TemporaryDirectory()
+        fmu_path = build_fmu(lm, Path(tmp.name) / f"{lm.name}.fmu")
+    try:
+        if args.master == "libcosim":
+            run = runs.libcosim(fmu_path, u_name, M0, omega, args.duration, args.step, x0)
+        elif args.master == "fmpy-me":
+            run = runs.fmpy_me(fmu_path, u_name, M0, omega, args.duration, args.step, x0)
+        else:
+            run = runs.fmpy_cs(fmu_path, u_name, M0, omega, args.duration, args.step, x0, foh=args.foh)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    names = list(run.outputs)
+    if args.csv:
+        out = Path(args.csv)
+        _refuse_overwrite(out, args.force, "--csv")
+        data = np.column_stack([run.t] + [run.outputs[n] for n in names])
+        np.savetxt(out, data, delimiter=",", header=",".join(["time_s"] + names), comments="")
+    if args.plot:
+        from bevelrotor import plots
+
+        plots.time_response_figure(run, args.plot, omega=omega)
+    periods = int(args.duration * omega / (2 * np.pi))
+    amps = steady.amplitudes(run, omega, min(4, periods)) if periods >= 1 else {}
+    res = {"master": run.master, "steps": len(run.t) - 1, "excitation": {"input": u_name, "amplitude_Nm": M0,
+           "omega_rad_s": omega}, "start": "rest" if x0 is None else "periodic orbit", "amplitudes": amps}
+    if args.json:
+        print(json.dumps(res, indent=2))
+    else:
+        print(f"{run.master}: {len(run.t) - 1} steps of {args.step:g} s, torque {M0:g} N m at {omega:.4g} rad/s, "
+              f"start: {res['start']}")
+        if amps:
+            print(text_table(["output", "steady amplitude (SI)"], [[n, amps[n]] for n in names],
+                             f"amplitudes fitted over the last {min(4, periods)} periods"))
+
+
+def cmd_crosscheck(args):
+    from bevelrotor.harness.crosscheck import METHODS, crosscheck
+    from bevelrotor.progress import Progress
+
+    masters = tuple(m.strip() for m in args.masters.split(",")) if args.masters else ("fmpy", "libcosim", "rumoca")
+    bad = [m for m in masters if m not in ("fmpy", "libcosim", "rumoca")]
+    if bad:
+        raise BevelRotorError(f"--masters {bad[0]!r}: choose from fmpy, libcosim, rumoca")
+    _speed(args.speed)
+    pr = Progress("crosscheck", len(masters), quiet=args.quiet)
+    res = crosscheck(args.scenario, args.speed, overrides=args.set or [], masters=masters, progress=pr)
+    pr.close()
+    series = res.pop("time_series")
+    if args.series:
+        res["time_series"] = series
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return
+    rows = [[o["name"], o["freq_domain"], *[o[m] for m in METHODS]] for o in res["outputs"]]
+    print(text_table(["output", "eq. (16)", "control", "fmpy CS", "libcosim", "rumoca"], rows,
+                     f"steady amplitudes (SI) at {res['speed_rpm']:g} rpm, torque {res['excitation']['amplitude_Nm']:g} N m"))
+    w = res["worst"]
+    print(f"max rel. error {res['max_rel_error']:.3g}" + (f" ({w['output']}, {w['method']})" if w else ""))
+
+
+def register(sub):
+    sp = sub.add_parser("export", help="write the state space as an FMU (FMI 2.0 ME+CS) and Modelica")
+    sp.add_argument("scenario")
+    sp.add_argument("--speed", type=float, required=True, help="rpm of rotor 1")
+    sp.add_argument("--fmu", help="output .fmu path")
+    sp.add_argument("--modelica", help="output folder for the generated Modelica models")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE")
+    sp.add_argument("--force", action="store_true", help="overwrite existing files")
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=cmd_export)
+
+    sp = sub.add_parser("simulate", help="time-domain run of the torque of eq. (18) through the FMU")
+    sp.add_argument("source", help="scenario .toml or an exported .fmu")
+    sp.add_argument("--excitation", choices=["torque"], default="torque")
+    sp.add_argument("--speed", type=float, required=True, help="rpm of rotor 1")
+    sp.add_argument("--duration", type=float, required=True, help="[s]")
+    sp.add_argument("--step", type=float, required=True, help="communication step [s]")
+    sp.add_argument("--master", choices=["fmpy", "fmpy-me", "libcosim"], default="fmpy")
+    sp.add_argument("--foh", action="store_true", help="fmpy CS: send input derivatives (first-order hold)")
+    sp.add_argument("--from-rest", action="store_true", help="start at rest instead of on the periodic orbit")
+    sp.add_argument("--amplitude", type=float, help="M0 [N m] (default: the scenario's, or 100 for an FMU)")
+    sp.add_argument("--order", type=int, default=1, help="n for an FMU source (default 1)")
+    sp.add_argument("--input", help="input variable for an FMU source (default: its first input)")
+    sp.add_argument("--csv", help="write the time series")
+    sp.add_argument("--plot", help="write a figure")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE")
+    sp.add_argument("--force", action="store_true")
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=cmd_simulate)
+
+    sp = sub.add_parser("crosscheck", help="time vs frequency domain on every output (FMU, libcosim, rumoca)")
+    sp.add_argument("scenario")
+    sp.add_argument("--speed", type=float, required=True, help="rpm of rotor 1")
+    sp.add_argument("--masters", help="comma list of fmpy, libcosim, rumoca (default all)")
+    sp.add_argument("--series", action="store_true", help="include the fmpy time series in --json")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE")
+    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--quiet", action="store_true")
+    sp.set_defaults(func=cmd_crosscheck)

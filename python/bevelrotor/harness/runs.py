@@ -1,0 +1,158 @@
+"""Run an exported FMU under a sinusoidal torque, eq. (18), with fmpy (CS, ME) or libcosim.
+
+Input sampling. A co-simulation master holds each input over a communication step. Both CS
+masters here hold the *mean of the sine over the step*,
+u_k = M0 (cos w t_k - cos w t_{k+1}) / (w h), so the fmpy and libcosim runs see identical inputs
+(and must agree to rounding), and the held signal differs from the continuous sine by O((w h)^2).
+With ``foh=True`` (fmpy only) the master instead sends u(t_k) and du/dt(t_k) through
+fmi2SetRealInputDerivatives and the FMU integrates the linear ramp exactly.
+
+Rigid-body modes. A train whose torsional ends are free (k_t = 0) has a zero-frequency twist:
+started from rest, a sine torque makes the angle drift by M0 / (J w) t. The runs therefore start
+on the periodic orbit, x(0) = Re X with (j w I - A) X = B (-j M0) (the FMU's state start values,
+initial="exact"), so there is neither transient nor drift; the amplitude fit in
+:mod:`bevelrotor.harness.steady` also carries a linear trend term, which absorbs any residue.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from bevelrotor import BevelRotorError
+
+
+@dataclass
+class Run:
+    """A time series from one master: t [s] and every output by name."""
+
+    t: np.ndarray
+    outputs: dict
+    master: str
+
+
+def _vr_map(md):
+    return {v.name: v.valueReference for v in md.modelVariables}
+
+
+def _sine_mean(M0, w, t0, h):
+    if w == 0:
+        return 0.0
+    return M0 * (np.cos(w * t0) - np.cos(w * (t0 + h))) / (w * h)
+
+
+def _check_args(duration, step):
+    if not (np.isfinite(step) and step > 0):
+        raise BevelRotorError(f"--step {step}: must be > 0 s")
+    if not (np.isfinite(duration) and duration >= step):
+        raise BevelRotorError(f"--duration {duration}: must be >= the step {step} s")
+
+
+def fmpy_cs(fmu_path, input_name: str, amplitude: float, omega: float, duration: float, step: float,
+            x0: dict | None = None, foh: bool = False) -> Run:
+    """Co-simulation with fmpy's FMU2Slave, one doStep per communication step."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    _check_args(duration, step)
+    md = read_model_description(str(fmu_path))
+    vr = _vr_map(md)
+    if input_name not in vr:
+        raise BevelRotorError(f"input {input_name!r}: not a variable of {fmu_path}")
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    out_vr = [vr[n] for n in outs]
+    unzip = extract(str(fmu_path))
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName="rotor")
+    nsteps = int(round(duration / step))
+    t = np.arange(nsteps + 1) * step
+    Y = np.zeros((nsteps + 1, len(outs)))
+    try:
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        if x0:
+            fmu.setReal([vr[k] for k in x0], [float(v) for v in x0.values()])
+        u_vr = [vr[input_name]]
+        fmu.enterInitializationMode()
+        fmu.setReal(u_vr, [0.0 if foh else _sine_mean(amplitude, omega, 0.0, step)])
+        fmu.exitInitializationMode()
+        Y[0] = fmu.getReal(out_vr)
+        for k in range(nsteps):
+            tk = t[k]
+            if foh:
+                fmu.setReal(u_vr, [amplitude * np.sin(omega * tk)])
+                fmu.setRealInputDerivatives(u_vr, [1], [amplitude * omega * np.cos(omega * tk)])
+            else:
+                fmu.setReal(u_vr, [_sine_mean(amplitude, omega, tk, step)])
+            fmu.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
+            Y[k + 1] = fmu.getReal(out_vr)
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+    return Run(t, {n: Y[:, i] for i, n in enumerate(outs)}, "fmpy-cs-foh" if foh else "fmpy-cs")
+
+
+def fmpy_me(fmu_path, input_name: str, amplitude: float, omega: float, duration: float, step: float,
+            x0: dict | None = None, rtol: float = 1e-9) -> Run:
+    """Model Exchange under fmpy's CVode. fmpy sets inputs only at output points, so the output
+    grid is ``step`` and the input table is sampled on it (linear interpolation between)."""
+    from fmpy import read_model_description, simulate_fmu
+
+    _check_args(duration, step)
+    md = read_model_description(str(fmu_path))
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    tt = np.arange(int(round(duration / step)) + 1) * step
+    sig = np.zeros(len(tt), dtype=[("time", float), (input_name, float)])
+    sig["time"] = tt
+    sig[input_name] = amplitude * np.sin(omega * tt)
+    res = simulate_fmu(str(fmu_path), fmi_type="ModelExchange", start_time=0.0, stop_time=tt[-1],
+                       output_interval=step, input=sig, output=outs, solver="CVode",
+                       relative_tolerance=rtol, start_values=dict(x0 or {}))
+    return Run(np.asarray(res["time"]), {n: np.asarray(res[n]) for n in outs}, "fmpy-me")
+
+
+def libcosim(fmu_path, input_name: str, amplitude: float, omega: float, duration: float, step: float,
+             x0: dict | None = None) -> Run:
+    """Co-simulation under libcosim (libcosimpy): integer-nanosecond steps, the input set
+    through an override manipulator before every step (same held values as :func:`fmpy_cs`)."""
+    from fmpy import read_model_description
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    _check_args(duration, step)
+    log_output_level(CosimLogLevel.WARNING)  # libcosim traces every FMI call by default
+    h_ns = int(round(step * 1e9))
+    if abs(h_ns * 1e-9 - step) > 1e-12 * max(step, 1.0):
+        raise BevelRotorError(f"--step {step}: libcosim needs a whole number of nanoseconds")
+    md = read_model_description(str(fmu_path))
+    vr = _vr_map(md)
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    out_vr = [vr[n] for n in outs]
+    ex = CosimExecution.from_step_size(step_size=h_ns)
+    slave = CosimLocalSlave(fmu_path=str(Path(fmu_path).resolve()), instance_name="rotor")
+    idx = ex.add_local_slave(local_slave=slave)
+    if idx < 0:
+        raise BevelRotorError(f"libcosim could not load {fmu_path}")
+    for name, val in (x0 or {}).items():
+        ex.real_initial_value(slave_index=idx, variable_reference=vr[name], value=float(val))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(observer=obs)
+    man = CosimManipulator.create_override()
+    ex.add_manipulator(manipulator=man)
+    nsteps = int(round(duration / step))
+    t = np.arange(nsteps + 1) * step
+    Y = np.zeros((nsteps + 1, len(outs)))
+    u_vr = [vr[input_name]]
+    ex.real_initial_value(slave_index=idx, variable_reference=u_vr[0], value=_sine_mean(amplitude, omega, 0.0, step))
+    for k in range(nsteps):
+        man.slave_real_values(idx, u_vr, [_sine_mean(amplitude, omega, k * step, step)])
+        if not ex.step():
+            raise BevelRotorError(f"libcosim step {k} failed")
+        Y[k + 1] = obs.last_real_values(idx, out_vr)
+    Y[0] = np.nan  # the last-value observer has nothing before the first step
+    return Run(t, {n: Y[:, i] for i, n in enumerate(outs)}, "libcosim")
