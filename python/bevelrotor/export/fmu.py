@@ -638,7 +638,7 @@ def build_driver(build_dir, *, sanitize: bool = True, out=None) -> Path:
         raise BevelRotorError(f"{sources}: no model_data.h (build the FMU with keep_dir first)")
     driver_src = fmu_build_root() / "tests" / "driver.c"
     out = Path(out) if out is not None else build_dir / ("driver_asan" if sanitize else "driver")
-    cmd = [_compiler(), "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", "-Wno-type-limits"]
+    cmd = [_compiler(), "-std=c99", "-O0", "-g", "-Wall", "-Wextra", "-Werror", "-Wno-type-limits"]
     if sanitize:
         cmd += list(SANITIZE_FLAGS)
     cmd += ["-I", str(fmi2_header_dir()), "-I", str(sources), str(driver_src), "-o", str(out), "-ldl"]

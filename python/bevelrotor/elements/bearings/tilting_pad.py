@@ -481,19 +481,21 @@ class TiltingPadBearing:
                 f"{_WHO}: load must be nonzero when preload is 0 (all pads unloaded, got {load!r})"
             )
         target = np.array([0.0, w])
-        tol = 1e-12 * max(abs(w), self.force_scale(omega))
-        q = np.array([0.0, -math.copysign(0.3 * self.bearing_clearance, w)]) if w else np.zeros(2)
+        q = self._load_line_guess(w, omega)
 
         def evaluate(pos):
             tilts = self.equilibrate_pads(pos[0], pos[1], omega)
             f = np.zeros(2)
+            size = abs(w)  # force level for the convergence test (preload forces count)
             for k in np.flatnonzero(np.isfinite(tilts)):
-                f += self._pad_film(k, pos[0], pos[1], tilts[k], omega)[0]
-            return tilts, f - target
+                fk = self._pad_film(k, pos[0], pos[1], tilts[k], omega)[0]
+                f += fk
+                size += np.linalg.norm(fk)
+            return tilts, f - target, size
 
-        tilts, res = evaluate(q)
+        tilts, res, size = evaluate(q)
         for it in range(max_iter + 1):
-            if np.linalg.norm(res) <= tol:
+            if np.linalg.norm(res) <= 1e-12 * size:
                 break
             if it == max_iter:
                 raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
@@ -504,7 +506,7 @@ class TiltingPadBearing:
             while True:
                 trial = q + lam * dq
                 try:
-                    t_new, r_new = evaluate(trial)
+                    t_new, r_new, s_new = evaluate(trial)
                     if np.linalg.norm(r_new) < (1.0 - 1e-4 * lam) * np.linalg.norm(res):
                         break
                 except BevelRotorError:
@@ -512,7 +514,7 @@ class TiltingPadBearing:
                 lam *= 0.5
                 if lam < 1e-12:
                     raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
-            q, tilts, res = trial, t_new, r_new
+            q, tilts, res, size = trial, t_new, r_new, s_new
         forces = np.zeros((self.pads, 2))
         moments = np.zeros(self.pads)
         loaded = np.isfinite(tilts)
@@ -532,6 +534,29 @@ class TiltingPadBearing:
             attitude_angle=att,
             iterations=it,
         )
+
+    def _load_line_guess(self, w, omega):
+        """Start for Newton: journal on the load line where the vertical film force ~ W.
+
+        Log-bisection on the displacement: with zero preload a pad's force grows like the
+        square root of the journal's approach, so Newton from a fixed start converges
+        slowly (or leaves the admissible region) at light loads.
+        """
+        if w == 0.0:
+            return np.zeros(2)
+        sgn = math.copysign(1.0, w)
+        lo, hi = math.log(1e-12), math.log(2.0)  # displacement / c_b
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            try:
+                fy = self.static_force(0.0, -sgn * math.exp(mid) * self.bearing_clearance, omega)[1]
+                too_far = sgn * fy > abs(w)
+            except BevelRotorError:
+                too_far = True  # a pad film closes: beyond the equilibrium
+            lo, hi = (lo, mid) if too_far else (mid, hi)
+            if hi - lo < 1e-2:  # 1 % is close enough for Newton
+                break
+        return np.array([0.0, -sgn * math.exp(lo) * self.bearing_clearance])
 
     def eccentricity(self, load, speed):
         """Static eccentricity ratio ``|q|/c_b`` [-] and attitude angle [rad]."""
