@@ -167,6 +167,13 @@ def test_fmu_contents(built):
         "sources/fmi2TypesPlatform.h",
         "sources/buildDescription.xml",
     } <= names
+    from fmpy.model_description import read_build_description
+
+    (bc,) = read_build_description(str(b.fmu), validate=True)  # schema-valid, same sources
+    assert bc.modelIdentifier == "Demo"
+    assert bc.sourceFileSets[0].sourceFiles == ["fmi2_glue.c", "br_linalg.c"]
+    md = fmpy.read_model_description(str(b.fmu))
+    assert md.buildConfigurations[0].sourceFileSets[0].sourceFiles == ["fmi2_glue.c", "br_linalg.c"]
 
 
 def test_build_rejects_bad_model(tmp_path):
