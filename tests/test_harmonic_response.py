@@ -147,7 +147,8 @@ def test_unbalance_response_tends_to_static_deflection_at_low_speed():
     K = model.reduced(0.0).K
     T = model.T
     errs, ratios = [], []
-    for speed in (10.0, 1.0, 0.1, 0.01):
+    # below ~1 rad/s the O(Omega) damping/gyroscopic term dominates the O(Omega^2) inertia term
+    for speed in (0.1, 0.01, 0.001):
         exc = harmonic.unbalance(model, 3, 20.0 * 1e-5, speed)
         q = harmonic.response(model, speed, exc)
         q_static = T @ linalg.solve(K, T.T @ exc.Q)
@@ -156,8 +157,8 @@ def test_unbalance_response_tends_to_static_deflection_at_low_speed():
         ratios.append(abs(q[i]) / abs(q_static[i]))
     errs = np.array(errs)
     np.testing.assert_allclose(errs[:-1] / errs[1:], 10.0, rtol=0.02)
-    assert errs[-1] < 1e-5
-    assert abs(ratios[-1] - 1) < 1e-5
+    assert errs[-1] < 1e-7
+    assert abs(ratios[-1] - 1) < 1e-7
 
 
 def orbit_max_radius(X, Y):

@@ -56,6 +56,11 @@ def _range(text: str, what="--range"):
     return a * RPM, b * RPM
 
 
+def _rpm(speed: float) -> float:
+    """rad/s -> rpm, rounded to 1e-9 rpm so grid values print as typed."""
+    return float(np.round(speed / RPM, 9))
+
+
 def _positive_speed(v: float, what="--speed") -> float:
     if not math.isfinite(v) or v < 0:
         raise BevelRotorError(f"{what} {v}: must be a finite speed >= 0 rpm")
@@ -182,7 +187,7 @@ def cmd_campbell(args):
     pr = _progress(args, "campbell", len(speeds))
     cb = campbell(model, speeds, nmodes=args.modes, progress=pr)
     pr.close()
-    data = {"speeds_rpm": (cb.speeds / RPM).tolist(), "frequency_hz": (cb.frequency / (2 * np.pi)).tolist(),
+    data = {"speeds_rpm": [_rpm(s) for s in cb.speeds], "frequency_hz": (cb.frequency / (2 * np.pi)).tolist(),
             "whirl": cb.whirl.tolist(), "damping_ratio": cb.damping_ratio.tolist()}
     if args.plot:
         from bevelrotor import plots
@@ -220,7 +225,7 @@ def cmd_response(args):
     rows = harmonic.sweep(model, speeds, lambda s: excitation(model, sc, args.excitation, s), nodes, progress=pr)
     pr.close()
     data = {"excitation": args.excitation, "units": {"lateral": "mm", "axial": "mm", "torsional": "rad"},
-            "points": [{"speed_rpm": s / RPM, "nodes": [
+            "points": [{"speed_rpm": _rpm(s), "nodes": [
                 {"node": a["node"], "lateral_mm": a["lateral"] * 1e3, "x_mm": a["x"] * 1e3, "y_mm": a["y"] * 1e3,
                  "axial_mm": a["axial"] * 1e3, "torsional_rad": a["torsional"]} for a in r]}
                 for s, r in zip(speeds, rows)]}
