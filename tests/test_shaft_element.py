@@ -287,6 +287,14 @@ def test_axial_fixed_free_and_torsion_free_free_converge(kind, supports, wavenum
 
 
 # ------------------------------------------------------------------ element matrix properties
+@pytest.mark.parametrize("nu", [0.0, 0.3, NU, 0.5])
+def test_shear_factor_limits_cowper(nu):
+    """Solid circle 6(1+nu)/(7+6nu); thin-walled tube (di -> do) 2(1+nu)/(4+3nu) (Cowper 1966)."""
+    assert shear_factor(0.0, 0.1, nu) == pytest.approx(6 * (1 + nu) / (7 + 6 * nu), rel=1e-14)
+    assert shear_factor(0.1 * (1 - 1e-9), 0.1, nu) == pytest.approx(2 * (1 + nu) / (4 + 3 * nu), rel=1e-8)
+
+
+
 ELEMENTS = [
     ShaftElement(0.2, 0.05, 0.0, E, G, RHO, shear=False),
     ShaftElement(0.2, 0.05, 0.0, E, G, RHO, shear=True),

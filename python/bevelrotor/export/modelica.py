@@ -115,9 +115,9 @@ def _check_names(model: LinearModel) -> None:
                 f"port name {name!r}: reserved in the generated Modelica (library package, "
                 "built-in variable, predefined type or function)"
             )
-        if name == model.name:
-            raise BevelRotorError(f"port name {name!r}: equals the model name")
-    if model.name in (LIBRARY_PACKAGE, f"{LIBRARY_PACKAGE}_Test"):
+        if name in (model.name, f"{model.name}_Test"):
+            raise BevelRotorError(f"port name {name!r}: equals the model or test wrapper name")
+    if model.name in _RESERVED:
         raise BevelRotorError(f"model name {model.name!r}: clashes with the Modelica library package")
 
 

@@ -57,7 +57,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 
 from bevelrotor import BevelRotorError
 from bevelrotor.elements.bearings.journal import (
@@ -366,7 +366,16 @@ class TiltingPadBearing:
 
     # ------------------------------------------------------------------ pad equilibrium
     def _tilt_equilibrium(self, k, x, y, speed):
-        """Tilt [rad] with zero pivot moment for pad k, or NaN if the pad is unloaded."""
+        """Tilt [rad] with zero pivot moment for pad k, or NaN if the pad is unloaded.
+
+        The film depends on ``r`` (approach towards the pad, incl. preload) and
+        ``u = q . e_t + R tilt``; the stable root of ``M(u)`` (``dM/du < 0``) is returned.
+        For ``r > 0``: at ``u = 0`` the film converges only ahead of the pivot (``M > 0``) and
+        ``M -> -inf`` as the film closes on the trailing side, with one root in between.
+        For ``r <= 0`` and ``pivot_offset <= 0.5`` no loaded equilibrium exists; for an offset
+        pivot (> 0.5) the loaded branch survives a small retreat of the journal down to a
+        fold, located from the maximum of ``M(u)``.
+        """
         tp = self.pivot_angles[k]
         ct, st = math.cos(tp), math.sin(tp)
         cp = self.pad_clearance
@@ -374,14 +383,11 @@ class TiltingPadBearing:
         s_j = -x * st + y * ct
         if r_eff >= cp:
             raise BevelRotorError(f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m")
-        if r_eff <= 1e-12 * cp:
+        approaching = r_eff > 1e-12 * cp
+        if r_eff <= -cp or (not approaching and self.pivot_offset <= 0.5):
             return math.nan
-        # Pad film depends on (r_eff, u), u = s_j + R tilt; find u in (0, u_max) with M = 0.
-        # At u = 0 the film converges only ahead of the pivot (M > 0); as the minimum film
-        # closes on the trailing side M -> -inf, so the bracket always holds.
         phi_t = (1.0 - self.pivot_offset) * self.pad_arc
-        phi_star = math.acos(r_eff / cp)
-        if phi_star <= phi_t:
+        if math.acos(r_eff / cp) <= phi_t:  # minimum film can sit inside the arc
             u_max = math.sqrt(cp * cp - r_eff * r_eff)
         else:
             u_max = (cp - r_eff * math.cos(phi_t)) / math.sin(phi_t)
@@ -391,9 +397,26 @@ class TiltingPadBearing:
             return self._pad_film(k, x, y, (u - s_j) / r_, speed)[1]
 
         hi = u_max * (1.0 - 1e-9)
-        if not (moment(0.0) > 0.0 > moment(hi)):
+        lo = 0.0
+        if not approaching:
+            grid = np.linspace(0.0, hi, 41)[1:-1]
+            values = np.array([moment(u) for u in grid])
+            j = int(np.argmax(values))
+            if values[j] <= 0.0:
+                res = minimize_scalar(
+                    lambda u: -moment(u),
+                    bounds=(grid[max(j - 1, 0)], grid[min(j + 1, grid.size - 1)]),
+                    method="bounded",
+                    options={"xatol": 1e-12 * cp},
+                )
+                if -res.fun <= 0.0:
+                    return math.nan  # beyond the fold: the pad unloads
+                lo = res.x
+            else:
+                lo = grid[j]
+        if not (moment(lo) > 0.0 > moment(hi)):
             raise BevelRotorError(f"{_WHO}: no tilt equilibrium for pad {k} at (x, y) = ({x!r}, {y!r}) m")
-        u = brentq(moment, 0.0, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
+        u = brentq(moment, lo, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
         return (u - s_j) / r_
 
     def equilibrate_pads(self, x, y, speed):
@@ -554,7 +577,9 @@ class TiltingPadBearing:
             except BevelRotorError:
                 too_far = True  # a pad film closes: beyond the equilibrium
             lo, hi = (lo, mid) if too_far else (mid, hi)
-            if hi - lo < 1e-2:  # 1 % is close enough for Newton
+            # Within a factor 2, from below: Newton then converges monotonically on the
+            # concave force-displacement curve and backtracking handles convex ones.
+            if hi - lo < math.log(2.0):
                 break
         return np.array([0.0, -sgn * math.exp(lo) * self.bearing_clearance])
 
