@@ -44,10 +44,14 @@ _cache = {}
 
 
 def found(beta_deg, order):
+    """critical_speeds with its default tolerance for N = 1 (xtol = 1e-4 rad/s: < 7e-7 relative
+    at the lowest speed, ~150 rad/s); for N = 2 the lowest speed is ~75 rad/s, where the default
+    absolute xtol would allow 1.3e-6, so xtol = 1e-5 rad/s is passed."""
     key = (beta_deg, order)
     if key not in _cache:
         model = paper_model(beta_deg)
-        _cache[key] = (model, critical_speeds(model, order=order, count=COUNT))
+        kw = {} if order == 1 else {"xtol": 1e-5}
+        _cache[key] = (model, critical_speeds(model, order=order, count=COUNT, **kw))
     return _cache[key]
 
 

@@ -20,6 +20,9 @@ w < 0: backward) the characteristic equation is
 i.e. m Jd w^4 - m Jp Omega w^3 - (k11 Jd + m k22) w^2 + k11 Jp Omega w + (k11 k22 - k12^2) = 0.
 Its two positive roots are the forward whirl frequencies (rising with Omega), the magnitudes of
 the two negative roots the backward ones (falling). At Omega = 0 they coincide pairwise.
+
+The shaft element's own (distributed) gyroscopic matrix is checked the same way on a spinning
+pinned-pinned Rayleigh shaft (closed form in rayleigh_spinning_pinned).
 """
 
 import numpy as np
@@ -105,3 +108,47 @@ def test_whirl_direction_of_shape_is_from_x_to_y():
     fwd = md.whirl > 0.5
     np.testing.assert_allclose(Y[fwd] / X[fwd], -1j, atol=1e-9)
     np.testing.assert_allclose(Y[~fwd] / X[~fwd], +1j, atol=1e-9)
+
+
+# ------------------------------------------------------------------ distributed shaft gyroscopics
+def spinning_pinned_shaft(L, d, elements):
+    mat = {"steel": Material("steel", E, G, 7850.0)}
+    rotor = Rotor("shaft", [1, 2], [0.0, L], [Segment(1, 2, d, 0.0, "steel", elements, False)], [])
+    sup = [Support(1, "rigid", {"directions": ["x", "y", "z", "theta"]}), Support(2, "rigid", {"directions": ["x", "y"]})]
+    return RotorTrain(Train("spinning shaft", [rotor], [], sup, mat))
+
+
+def rayleigh_spinning_pinned(L, d, n, Omega):
+    """Forward / backward frequency of mode n of a pinned-pinned spinning Rayleigh shaft.
+
+    u = x + j y = sin(k z) e^{j w t}, k = n pi / L, rotary inertia rho I and gyroscopic rho Ip
+    (Ip = 2 I) per length act on the slope exactly like a disk's Jd, Jp above:
+    EI k^4 - rho A w^2 + (-rho I w^2 + rho Ip Omega w) k^2 = 0; w > 0 forward, w < 0 backward.
+    """
+    rho = 7850.0
+    A, I = np.pi * d**2 / 4, np.pi * d**4 / 64
+    k = n * np.pi / L
+    r = np.roots([-(rho * A + rho * I * k**2), rho * 2 * I * Omega * k**2, E * I * k**4]).real
+    return r.max(), -r.min()
+
+
+@pytest.mark.parametrize("Omega", [0.0, 2000.0, 8000.0])
+def test_spinning_pinned_shaft_whirl_equals_rayleigh_closed_form(Omega):
+    """Distributed gyroscopic matrix of the shaft element: modes 1-2 forward/backward of a
+    pinned-pinned spinning shaft (L/d = 10, 32 elements) within 5e-6 of the closed form
+    (the gyroscopic split fw/bw - 1 is 2 % .. 8 %, far larger)."""
+    L, d = 1.0, 0.1
+    md = modes(spinning_pinned_shaft(L, d, 32), Omega)
+    lateral = md.shares[:, 0] + md.shares[:, 1] > 0.999
+    f = md.frequency[lateral]
+    wh = md.whirl[lateral]
+    for n in (1, 2):
+        fw, bw = rayleigh_spinning_pinned(L, d, n, Omega)
+        if Omega == 0.0:
+            assert np.sum(np.abs(f / fw - 1) < 5e-6) == 2
+            continue
+        kf = np.argmin(np.abs(f / fw - 1))
+        kb = np.argmin(np.abs(f / bw - 1))
+        assert f[kf] == pytest.approx(fw, rel=5e-6) and wh[kf] > 0.99
+        assert f[kb] == pytest.approx(bw, rel=5e-6) and wh[kb] < -0.99
+        assert fw > bw

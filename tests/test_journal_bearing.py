@@ -87,8 +87,10 @@ def test_paper_bearing_at_3000N_2800rpm(bearing):
     K, C = bearing.coefficients(3000.0, OMEGA)
     assert eps == pytest.approx(0.497374611, rel=1e-8)
     assert math.degrees(att) == pytest.approx(53.8715970, rel=1e-8)
-    np.testing.assert_allclose(K, [[6.63884281e7, 2.62156287e7], [-1.19259385e8, 8.70560288e7]], rtol=1e-8)
-    np.testing.assert_allclose(C, [[3.15035924e5, -2.29967449e5], [-2.29967449e5, 6.77238397e5]], rtol=1e-8)
+    K_ref = [[6.63884281e7, 2.62156287e7], [-1.19259385e8, 8.70560288e7]]
+    C_ref = [[3.15035924e5, -2.29967449e5], [-2.29967449e5, 6.77238397e5]]
+    np.testing.assert_allclose(K, K_ref, rtol=1e-8)
+    np.testing.assert_allclose(C, C_ref, rtol=1e-8)
 
 
 @pytest.mark.parametrize("eps", [0.05, 0.4, 0.8])
@@ -165,7 +167,8 @@ def test_sommerfeld_number_relation(bearing):
     for eps in (0.1, 0.5, 0.9):
         load = bearing.load_capacity(eps, OMEGA)
         s = bearing.sommerfeld(load, OMEGA)
-        assert s * (L / D) ** 2 == pytest.approx(1 / (math.pi * short_bearing_load_function(eps)), rel=1e-12)
+        expected = 1 / (math.pi * short_bearing_load_function(eps))
+        assert s * (L / D) ** 2 == pytest.approx(expected, rel=1e-12)
 
 
 def test_negative_load_mirrors_position_keeps_coefficients(bearing):

@@ -265,6 +265,7 @@ def _discrete(L, ne, c, k):
          np.sqrt(E / RHO)),
         ("torsional", FREE, lambda n, L: n * np.pi / L, np.sqrt(G / RHO)),
     ],
+    ids=["axial-fixed-free", "torsion-free-free"],
 )
 def test_axial_fixed_free_and_torsion_free_free_converge(kind, supports, wavenumber, c):
     """Axial (2n-1) pi/(2L) sqrt(E/rho), torsion n pi/L sqrt(G/rho): h^2 convergence and exact

@@ -45,7 +45,9 @@ def test_default_geometry_and_pivots():
     np.testing.assert_allclose(lop, [54, 126, 198, 270, 342], atol=1e-12)
 
 
-@pytest.mark.parametrize("kw", [dict(), dict(preload=0.3), dict(load_on_pad=True), dict(pivot_offset=0.6, pads=4)])
+@pytest.mark.parametrize(
+    "kw", [dict(), dict(preload=0.3), dict(load_on_pad=True), dict(pivot_offset=0.6, pads=4)]
+)
 def test_static_force_balance(kw):
     b = make(**kw)
     eq = b.equilibrium(W, OMEGA)
@@ -71,12 +73,17 @@ def test_symmetric_lbp_equilibrium_is_on_load_line():
     # u = q . e_t + R tilt (tilts themselves are absolute angles and differ).
     f0, f4 = eq.pad_forces[0], eq.pad_forces[4]
     assert f0[0] == pytest.approx(-f4[0], rel=1e-9) and f0[1] == pytest.approx(f4[1], rel=1e-9)
-    tp = make().pivot_angles
-    u = [-eq.x * math.sin(tp[k]) + eq.y * math.cos(tp[k]) + make().radius * eq.tilts[k] for k in (0, 4)]
+    b = make()
+    tp = b.pivot_angles
+    u = [-eq.x * math.sin(tp[k]) + eq.y * math.cos(tp[k]) + b.radius * eq.tilts[k] for k in (0, 4)]
     assert u[0] == pytest.approx(u[1], rel=1e-8)
 
 
-@pytest.mark.parametrize("kw", [dict(), dict(preload=0.3), dict(load_on_pad=True)])
+@pytest.mark.parametrize(
+    "kw",
+    [dict(), dict(preload=0.3), dict(load_on_pad=True), dict(pivot_offset=0.6),
+     dict(pivot_offset=0.4)],
+)
 def test_reduced_static_stiffness_equals_fd_with_pads_reequilibrated(kw):
     b = make(**kw)
     eq = b.equilibrium(W, OMEGA)
@@ -129,7 +136,8 @@ def test_fixed_pads_covering_the_circle_reproduce_plain_bearing():
     plain = PlainJournalBearing(D, L, PSI, MU)
     x, y = plain.static_position(W, OMEGA)
     f, _ = b.pad_forces(x, y, np.zeros(4), OMEGA, 0.003, -0.002)
-    np.testing.assert_allclose(f.sum(axis=0), plain.film_force(x, y, 0.003, -0.002, OMEGA), rtol=1e-12)
+    f_plain = plain.film_force(x, y, 0.003, -0.002, OMEGA)
+    np.testing.assert_allclose(f.sum(axis=0), f_plain, rtol=1e-12)
     K3, C3 = b.pad_coefficients(x, y, np.zeros(4), OMEGA)
     K, C = plain.coefficients(W, OMEGA)
     np.testing.assert_allclose(K3.sum(axis=0)[:2, :2], K, rtol=1e-10)
@@ -233,6 +241,20 @@ def test_preloaded_bearing_centred_at_zero_load():
     K, C = b.coefficients(0.0, OMEGA)
     assert K[0, 0] == pytest.approx(K[1, 1], rel=1e-10)  # 5 equal pads: isotropic
     assert offdiag_ratio(K) < 1e-10
+
+
+def test_offset_pivot_pads_carry_load_at_the_centre():
+    # Pivot downstream of the pad centre: the pads find a loaded tilt even with the journal
+    # centred (an effective preload); centrally pivoted pads without preload do not.
+    b = make(pivot_offset=0.6)
+    eq = b.equilibrium(0.0, OMEGA)
+    assert np.all(eq.loaded)
+    forces = np.linalg.norm(eq.pad_forces, axis=1)
+    np.testing.assert_allclose(forces, forces[0], rtol=1e-9)
+    assert forces[0] > 0
+    K, C = b.coefficients(0.0, OMEGA)
+    assert K[0, 0] == pytest.approx(K[1, 1], rel=1e-9) and offdiag_ratio(K) < 1e-9
+    assert np.all(np.isnan(make().equilibrate_pads(0.0, 0.0, OMEGA)))
 
 
 def test_zero_load_without_preload_raises():

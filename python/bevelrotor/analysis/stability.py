@@ -2,9 +2,15 @@
 
 Definition: the threshold speed is the lowest rotor-1 speed in the searched range at which the
 largest real part of the flexible eigenvalues turns positive, with every bearing's coefficients
-re-evaluated at its own rotor's speed (tilting pads condensed synchronously). The largest real
-part is continuous in speed: a sign change is bracketed on a grid and refined by Brent's method
-to ``xtol`` (default 0.01 rad/s, about 0.1 rpm, well inside the 1 rpm requirement).
+re-evaluated at its own rotor's speed (tilting pads condensed synchronously).
+
+Undamped modes (axial and torsional modes carry no damping at all; shaft modes with nodes at the
+bearings hardly any) sit exactly on the imaginary axis, where rounding puts their real parts at
++-1e-11 |lambda|. The search therefore runs on the instability index
+g = max_k Re(lambda_k) / |lambda_k| (= minus the smallest damping ratio, same sign as the real
+part) and calls the system unstable when g > 1e-9: far above rounding, and it moves a physical
+root by ~1e-5 rad/s. g is continuous in speed: a sign change is bracketed on a grid and refined
+by Brent's method to ``xtol`` (default 0.01 rad/s, about 0.1 rpm, inside the 1 rpm requirement).
 """
 
 from __future__ import annotations
@@ -57,29 +63,40 @@ class Threshold:
         return f"threshold {self.rpm:.1f} rpm (whirl {self.whirl_frequency / (2 * np.pi):.2f} Hz)"
 
 
+NEUTRAL = 1e-9  # instability index above which a mode counts as growing
+
+
 def max_real_part(model, speed: float) -> float:
     """Largest real part of the flexible eigenvalues at ``speed`` [1/s]."""
     return float(np.max(eigenvalues(model, speed).real))
+
+
+def instability_index(model, speed: float) -> float:
+    """max_k Re(lambda_k)/|lambda_k| - NEUTRAL at ``speed`` [-]; > 0 means unstable."""
+    lam = eigenvalues(model, speed)
+    lam = lam[np.abs(lam) > 0]
+    return float(np.max(lam.real / np.abs(lam))) - NEUTRAL
 
 
 def threshold_speed(model, speed_range, samples: int = 60, xtol: float = 1e-2, progress=None) -> Threshold:
     """Lowest speed in ``speed_range`` [rad/s] where the system turns unstable."""
     lo, hi = map(float, speed_range)
     grid = np.linspace(lo, hi, samples)
-    prev = max_real_part(model, grid[0])
+    f = lambda s: instability_index(model, s)
+    prev = f(grid[0])
     if progress:
         progress(1, samples)
     if prev > 0:
         return Threshold(lo, (lo, hi), unstable_at_start=True)
     for i in range(1, samples):
-        cur = max_real_part(model, grid[i])
+        cur = f(grid[i])
         if progress:
             progress(i + 1, samples)
         if cur > 0:
             a, b = grid[i - 1], grid[i]
-            r = optimize.brentq(lambda s: max_real_part(model, s), a, b, xtol=xtol, rtol=1e-12)
+            r = optimize.brentq(f, a, b, xtol=xtol, rtol=1e-12)
             md = modes(model, r + xtol, shapes=False)
-            k = int(np.argmax(md.eigenvalues.real))
+            k = int(np.argmax(md.eigenvalues.real / np.maximum(np.abs(md.eigenvalues), 1e-300)))
             wf = float(abs(md.eigenvalues[k].imag))
             return Threshold(float(r), (lo, hi), wf, wf / r if r > 0 else None, False, (a, b))
     return Threshold(None, (lo, hi))

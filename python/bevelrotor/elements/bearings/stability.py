@@ -226,9 +226,13 @@ def threshold_speed(bearing, load, mass, speed_range, n_scan=64):
     try:
         lo, hi = (float(v) for v in speed_range)
     except (TypeError, ValueError):
-        raise BevelRotorError(f"{_WHO}: speed_range must be a pair (low, high) (got {speed_range!r})") from None
+        raise BevelRotorError(
+            f"{_WHO}: speed_range must be a pair (low, high) (got {speed_range!r})"
+        ) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
-        raise BevelRotorError(f"{_WHO}: speed_range must satisfy 0 < low < high (got {speed_range!r})")
+        raise BevelRotorError(
+            f"{_WHO}: speed_range must satisfy 0 < low < high (got {speed_range!r})"
+        )
     _inputs(np.zeros((2, 2)), np.zeros((2, 2)), mass)
 
     def margin(speed):
@@ -247,5 +251,6 @@ def threshold_speed(bearing, load, mass, speed_range, n_scan=64):
             return brentq(margin, a, b, xtol=1e-12 * b, rtol=4.0 * np.finfo(float).eps)
         previous = current
     raise BevelRotorError(
-        f"{_WHO}: no stability threshold in speed_range ({lo!r}, {hi!r}) rad/s (margin {previous:.3g} at high)"
+        f"{_WHO}: no stability threshold in speed_range ({lo!r}, {hi!r}) rad/s "
+        f"(margin {previous:.3g} at high)"
     )

@@ -31,9 +31,17 @@ clipping; short-bearing theory does not enforce ``p = 0`` at the pad's circumfer
 The film moment on the pad about its pivot is ``M_k = R e_t . F_k`` with ``F_k`` the film
 force on the journal, so ``M_k = 0`` means the pad force passes through the pivot.
 
-An unloaded pad (journal effectively moving away from it, ``q . e_p + m c_p <= 0``) can
-tilt into a fully diverging, cavitated film: it carries no force and adds no stiffness or
-damping; its tilt is indeterminate and reported as NaN.
+Pad equilibrium: the film depends on the approach ``r = q . e_p + m c_p`` and on
+``u = q . e_t + R delta``; the tilt is the stable root (``dM/du < 0``) of ``M(u) = 0``.
+For ``pivot_offset <= 0.5`` a loaded root exists iff ``r > 0``; otherwise the pad tilts
+into a fully diverging, cavitated film: it carries no force, adds no stiffness or damping,
+and its tilt is indeterminate (reported as NaN).  For ``pivot_offset > 0.5`` the loaded
+branch already carries load at ``r = 0`` (the offset acts like a preload) and survives a
+small retreat ``r < 0`` down to a fold, beyond which the pad unloads (the model follows the
+loaded branch while it exists: no hysteresis is tracked).  The eccentricity ratio
+``|q|/c_b`` may exceed 1 because the journal can move between two pads.
+
+The bearing object caches its last static equilibrium; treat its attributes as immutable.
 
 Linearisation and condensation
 ------------------------------
@@ -78,24 +86,11 @@ _N_GAUSS = 16
 class TiltingPadEquilibrium:
     """Static equilibrium of a tilting-pad bearing.
 
-    Attributes
-    ----------
-    x, y : float
-        Journal centre [m].
-    tilts : ndarray, shape (N,)
-        Pad tilt angles [rad] (NaN for unloaded pads).
-    loaded : ndarray of bool, shape (N,)
-        Pads carrying a film force.
-    pad_forces : ndarray, shape (N, 2)
-        Film force of each pad on the journal [N].
-    pad_moments : ndarray, shape (N,)
-        Film moment on each pad about its pivot [N m] (zero at equilibrium).
-    eccentricity_ratio : float
-        ``|q| / c_b`` [-] with ``c_b`` the pivot-circle clearance.
-    attitude_angle : float
-        Angle from the load line to the journal position, positive in the spin sense [rad].
-    iterations : int
-        Newton iterations used.
+    Attributes: ``x, y`` journal centre [m]; ``tilts`` (N,) pad tilts [rad], NaN = unloaded;
+    ``loaded`` (N,) bool; ``pad_forces`` (N, 2) film force of each pad on the journal [N];
+    ``pad_moments`` (N,) film moment about each pivot [N m] (zero); ``eccentricity_ratio``
+    ``|q|/c_b`` [-]; ``attitude_angle`` from the load line to the journal position, positive
+    in the spin sense [rad]; ``iterations`` Newton iterations used.
     """
 
     x: float
@@ -183,12 +178,9 @@ class TiltingPadBearing:
         self.pivot_angles = -0.5 * math.pi + shift + 2.0 * math.pi * k / self.pads
 
     def __repr__(self):
-        return (
-            f"TiltingPadBearing(diameter={self.diameter!r}, length={self.length!r}, "
-            f"clearance_ratio={self.clearance_ratio!r}, viscosity={self.viscosity!r}, "
-            f"pads={self.pads!r}, pad_arc={self.pad_arc!r}, pivot_offset={self.pivot_offset!r}, "
-            f"preload={self.preload!r}, load_on_pad={self.load_on_pad!r})"
-        )
+        names = ("diameter", "length", "clearance_ratio", "viscosity", "pads", "pad_arc",
+                 "pivot_offset", "preload", "load_on_pad")
+        return f"TiltingPadBearing({', '.join(f'{n}={getattr(self, n)!r}' for n in names)})"
 
     @property
     def radius(self):
@@ -311,29 +303,15 @@ class TiltingPadBearing:
     def pad_forces(self, x, y, tilts, speed, vx=0.0, vy=0.0, tilt_rates=None):
         """Film force of every pad on the journal and film moment about every pivot.
 
-        Parameters
-        ----------
-        x, y : float
-            Journal centre [m].
-        tilts : array_like, shape (N,)
-            Pad tilts [rad], finite.
-        speed : float
-            Spin speed [rad/s] (any finite value).
-        vx, vy : float, optional
-            Journal centre velocity [m/s].
-        tilt_rates : array_like, shape (N,), optional
-            Pad tilt rates [rad/s] (default 0).
-
-        Returns
-        -------
-        forces : ndarray, shape (N, 2)
-            [N].
-        moments : ndarray, shape (N,)
-            [N m], positive about +z.
+        As :meth:`pad_film` for all pads, with ``tilts`` and ``tilt_rates`` (default 0)
+        arrays of shape (N,) [rad, rad/s].  Returns ``forces`` (N, 2) [N] and ``moments``
+        (N,) [N m].
         """
         omega = check_finite(_WHO, "speed", speed)
         tilts = self._per_pad("tilts", tilts)
-        rates = np.zeros(self.pads) if tilt_rates is None else self._per_pad("tilt_rates", tilt_rates)
+        rates = np.zeros(self.pads)
+        if tilt_rates is not None:
+            rates = self._per_pad("tilt_rates", tilt_rates)
         forces = np.zeros((self.pads, 2))
         moments = np.zeros(self.pads)
         for k in range(self.pads):
@@ -361,7 +339,9 @@ class TiltingPadBearing:
     def _per_pad(self, name, values):
         arr = np.asarray(values, dtype=float).reshape(-1)
         if arr.size != self.pads or not np.all(np.isfinite(arr)):
-            raise BevelRotorError(f"{_WHO}: {name} must be {self.pads} finite values (got {values!r})")
+            raise BevelRotorError(
+                f"{_WHO}: {name} must be {self.pads} finite values (got {values!r})"
+            )
         return arr
 
     # ------------------------------------------------------------------ pad equilibrium
@@ -382,7 +362,9 @@ class TiltingPadBearing:
         r_eff = x * ct + y * st + self.preload * cp  # effective approach towards the pad
         s_j = -x * st + y * ct
         if r_eff >= cp:
-            raise BevelRotorError(f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m")
+            raise BevelRotorError(
+                f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m"
+            )
         approaching = r_eff > 1e-12 * cp
         if r_eff <= -cp or (not approaching and self.pivot_offset <= 0.5):
             return math.nan
@@ -415,7 +397,9 @@ class TiltingPadBearing:
             else:
                 lo = grid[j]
         if not (moment(lo) > 0.0 > moment(hi)):
-            raise BevelRotorError(f"{_WHO}: no tilt equilibrium for pad {k} at (x, y) = ({x!r}, {y!r}) m")
+            raise BevelRotorError(
+                f"{_WHO}: no tilt equilibrium for pad {k} at (x, y) = ({x!r}, {y!r}) m"
+            )
         u = brentq(moment, lo, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
         return (u - s_j) / r_
 
@@ -434,24 +418,19 @@ class TiltingPadBearing:
         y = check_finite(_WHO, "y", y)
         return np.array([self._tilt_equilibrium(k, x, y, omega) for k in range(self.pads)])
 
-    def static_force(self, x, y, speed):
-        """Total film force on the journal [N] with all pads re-equilibrated (static).
-
-        Parameters
-        ----------
-        x, y : float
-            Journal centre [m].
-        speed : float
-            Spin speed [rad/s], > 0.
-
-        Returns
-        -------
-        Fx, Fy : float
-        """
+    def _statics(self, x, y, speed):
+        """Re-equilibrated tilts, pad forces (N, 2) [N] and moments (N,) [N m]."""
         tilts = self.equilibrate_pads(x, y, speed)
-        f = np.zeros(2)
+        forces = np.zeros((self.pads, 2))
+        moments = np.zeros(self.pads)
         for k in np.flatnonzero(np.isfinite(tilts)):
-            f += self._pad_film(k, x, y, tilts[k], speed)[0]
+            forces[k], moments[k] = self._pad_film(k, x, y, tilts[k], speed)
+        return tilts, forces, moments
+
+    def static_force(self, x, y, speed):
+        """Total film force ``(Fx, Fy)`` [N] on the journal at ``(x, y)`` [m] with all pads
+        re-equilibrated (zero pivot moments), at spin speed ``speed`` [rad/s] > 0."""
+        f = self._statics(x, y, speed)[1].sum(axis=0)
         return float(f[0]), float(f[1])
 
     def _reduced(self, x, y, tilts, speed, omega_w):
@@ -499,30 +478,27 @@ class TiltingPadBearing:
         """
         w = check_finite(_WHO, "load", load)
         omega = self._speed(speed)
-        if w == 0.0 and self.preload == 0.0:
+        if w == 0.0 and self.preload == 0.0 and self.pivot_offset <= 0.5:
             raise BevelRotorError(
-                f"{_WHO}: load must be nonzero when preload is 0 (all pads unloaded, got {load!r})"
+                f"{_WHO}: load must be nonzero when preload is 0 and pivot_offset <= 0.5 "
+                f"(all pads unloaded, got {load!r})"
             )
         target = np.array([0.0, w])
         q = self._load_line_guess(w, omega)
 
         def evaluate(pos):
-            tilts = self.equilibrate_pads(pos[0], pos[1], omega)
-            f = np.zeros(2)
-            size = abs(w)  # force level for the convergence test (preload forces count)
-            for k in np.flatnonzero(np.isfinite(tilts)):
-                fk = self._pad_film(k, pos[0], pos[1], tilts[k], omega)[0]
-                f += fk
-                size += np.linalg.norm(fk)
-            return tilts, f - target, size
+            state = self._statics(pos[0], pos[1], omega)
+            # Force level of the convergence test: preload forces count, not only W.
+            size = abs(w) + np.linalg.norm(state[1], axis=1).sum()
+            return state, state[1].sum(axis=0) - target, size
 
-        tilts, res, size = evaluate(q)
+        state, res, size = evaluate(q)
         for it in range(max_iter + 1):
             if np.linalg.norm(res) <= 1e-12 * size:
                 break
             if it == max_iter:
                 raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
-            K, _ = self._reduced(q[0], q[1], tilts, omega, 0.0)
+            K, _ = self._reduced(q[0], q[1], state[0], omega, 0.0)
             # F(q + dq) ~ F(q) - K dq = target.
             dq = np.linalg.lstsq(K, res, rcond=None)[0]
             lam = 1.0
@@ -536,13 +512,11 @@ class TiltingPadBearing:
                     pass  # step left the admissible region: shorten it
                 lam *= 0.5
                 if lam < 1e-12:
-                    raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
-            q, tilts, res, size = trial, t_new, r_new, s_new
-        forces = np.zeros((self.pads, 2))
-        moments = np.zeros(self.pads)
-        loaded = np.isfinite(tilts)
-        for k in np.flatnonzero(loaded):
-            forces[k], moments[k] = self._pad_film(k, q[0], q[1], tilts[k], omega)
+                    raise BevelRotorError(
+                        f"{_WHO}: static equilibrium not found for load {load!r} N"
+                    )
+            q, state, res, size = trial, t_new, r_new, s_new
+        tilts, forces, moments = state
         e = math.hypot(q[0], q[1])
         down = -1.0 if w >= 0 else 1.0  # unit load direction along y
         att = math.atan2(q[0] * -down, q[1] * down) if e > 0 else 0.0
@@ -550,7 +524,7 @@ class TiltingPadBearing:
             x=float(q[0]),
             y=float(q[1]),
             tilts=tilts,
-            loaded=loaded,
+            loaded=np.isfinite(tilts),
             pad_forces=forces,
             pad_moments=moments,
             eccentricity_ratio=e / self.bearing_clearance,
@@ -584,7 +558,8 @@ class TiltingPadBearing:
         return np.array([0.0, -sgn * math.exp(lo) * self.bearing_clearance])
 
     def eccentricity(self, load, speed):
-        """Static eccentricity ratio ``|q|/c_b`` [-] and attitude angle [rad]."""
+        """Static eccentricity ratio ``|q|/c_b`` [-] and attitude angle [rad] for ``load`` [N]
+        (positive downwards) at ``speed`` [rad/s]."""
         eq = self.equilibrium(load, speed)
         return eq.eccentricity_ratio, eq.attitude_angle
 
@@ -613,5 +588,11 @@ class TiltingPadBearing:
             omega_w = omega
         else:
             omega_w = check_finite(_WHO, "whirl_frequency", whirl_frequency)
-        eq = self.equilibrium(load, omega)
+        key = (check_finite(_WHO, "load", load), omega)
+        cached = getattr(self, "_last_equilibrium", None)
+        # Reuse the statics when only the whirl frequency changes (frequency sweeps).
+        if cached is None or cached[0] != key:
+            cached = (key, self.equilibrium(load, omega))
+            self._last_equilibrium = cached
+        eq = cached[1]
         return self._reduced(eq.x, eq.y, eq.tilts, omega, omega_w)

@@ -1,0 +1,40 @@
+"""The ``bevelrotor study`` subcommand (registered by :func:`register`)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def cmd_study(args):
+    from bevelrotor.progress import Progress
+    from bevelrotor.study import _jsonable, load_study, run_study
+
+    st = load_study(args.file, args.set or [])
+    pr = Progress(f"study {st.name}", len(st.points) * len(st.analyses), quiet=args.quiet)
+    res = run_study(st, progress=pr)
+    pr.close()
+    out = Path(args.out) if args.out else Path(f"study_{st.name}")
+    files = res.write(out, figures=not args.no_figures)
+    if args.json:
+        print(json.dumps(res.as_dict(), indent=2, default=_jsonable))
+    else:
+        print(res.text())
+        print(f"\nwrote {len(files)} files to {out}/ ({st.name}.csv, .md, .json"
+              + ("" if args.no_figures else " and the figures") + ")")
+
+
+def register(sub):
+    """Add ``study`` to the ``bevelrotor`` subparsers."""
+    sp = sub.add_parser("study", help="run a parameter study declared in a study file (grid x analyses)",
+                        description="Run every analysis of a study file on every grid point and write the "
+                        "table (CSV, Markdown, JSON) and the figures. Format: docs/report.md.")
+    sp.add_argument("file", help="study TOML file, e.g. scenarios/study_spiral_angle.toml")
+    sp.add_argument("--out", help="output folder (default: ./study_<name>)")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="override a scenario value on every point (repeatable; the study's parameters win)")
+    sp.add_argument("--json", action="store_true", help="print the result as JSON")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar")
+    sp.add_argument("--no-figures", action="store_true", help="write only the tables")
+    sp.set_defaults(func=cmd_study)
+    return sp
