@@ -245,9 +245,16 @@ def cmd_response(args):
 def cmd_paper(args):
     from bevelrotor import paper
 
-    pr = _progress(args, "paper tables", paper.N_STEPS)
+    steps = paper.N_STEPS
+    if args.out:
+        from bevelrotor import report
+
+        if args.sweep_points < 3 or args.campbell_points < 3:
+            raise BevelRotorError("--sweep-points and --campbell-points must be >= 3")
+        steps += report.N_STEPS
+    pr = _progress(args, "paper report" if args.out else "paper tables", steps)
     tables = paper.all_tables(progress=pr)
-    pr.close()
+    rep = None
     if args.out:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
@@ -259,6 +266,14 @@ def cmd_paper(args):
             (out / f"{key}.md").write_text(f"{TITLES[key]}\n\n{markdown_table(h, rows)}\n")
             md.append(f"## {TITLES[key]}\n\n{markdown_table(h, rows)}\n")
         (out / "tables.md").write_text("\n".join(md))
+        cmd = f"bevelrotor paper --out {out}" + (f" --sweep-points {args.sweep_points}" if args.sweep_points != 120
+                                                  else "") + (f" --campbell-points {args.campbell_points}"
+                                                              if args.campbell_points != 91 else "") + (
+            " --no-crosscheck" if args.no_crosscheck else "")
+        rep = report.write_report(out, tables=tables, progress=pr, sweep_points=args.sweep_points,
+                                  campbell_points=args.campbell_points, crosscheck=not args.no_crosscheck,
+                                  command=cmd)
+    pr.close()
     if args.json:
         print(json.dumps(tables, indent=2))
     else:
@@ -266,6 +281,9 @@ def cmd_paper(args):
             h, rows = paper_table_rows(key, val)
             print(text_table(h, rows, TITLES[key]))
             print()
+        if rep is not None:
+            print(f"report: {rep.md_path} and {rep.html_path} ({len(rep.figures)} figures in {rep.out / 'figures'}/)"
+                  + ("" if rep.crosscheck is not None else f"; cross-check not run: {rep.crosscheck_error}"))
 
 
 # ------------------------------------------------------------------ parser
@@ -309,10 +327,15 @@ def build_parser():
     sp.add_argument("--speeds", help="START:STOP:COUNT in rpm for a sweep")
     sp.add_argument("--plot", help="write a PNG/SVG figure")
     sp.set_defaults(func=cmd_response)
-    sp = sub.add_parser("paper", help="the paper's Tables 2-11, computed")
-    sp.add_argument("--json", action="store_true")
-    sp.add_argument("--out", help="also write every table as CSV and Markdown into this folder")
-    sp.add_argument("--quiet", action="store_true")
+    sp = sub.add_parser("paper", help="the paper's Tables 2-11, computed; with --out the full report")
+    sp.add_argument("--json", action="store_true", help="print the tables as JSON")
+    sp.add_argument("--out", help="write the report (report.md, report.html, figures/) and every table as CSV "
+                    "and Markdown into this folder")
+    sp.add_argument("--sweep-points", type=int, default=120,
+                    help="speeds of the report's response and stability sweeps (default 120)")
+    sp.add_argument("--campbell-points", type=int, default=91, help="speeds of the Campbell diagram (default 91)")
+    sp.add_argument("--no-crosscheck", action="store_true", help="skip the FMU time-domain cross-check (~20 s)")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_paper)
     _register_extra(sub)
     return p

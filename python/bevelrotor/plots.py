@@ -546,14 +546,14 @@ def time_response_figure(time_series, envelope, path=None, *, outputs=None, titl
     amplitude envelope +-A of eq. (16).
 
     ``time_series``: ``{"t": [...], "outputs": {name: [...]}}``; ``envelope``: {name: A}.
-    ``outputs``: the names shown (default: those in both, with a non-zero envelope, at most 16).
+    ``outputs``: the names shown (default: those in both, with a non-zero envelope, at most 20).
     """
     t = np.asarray(time_series["t"], dtype=float)
     series = {k: np.asarray(v, dtype=float) for k, v in time_series["outputs"].items()}
     if outputs is None:
-        outputs = [n for n in series if n in envelope and envelope[n] and envelope[n] > 0][:16]
+        outputs = [n for n in series if n in envelope and envelope[n] and envelope[n] > 0][:20]
     fig = _figure("time_response")
-    ncol = 4
+    ncol = 4 if len(outputs) <= 16 else 5
     nrow = max(1, math.ceil(len(outputs) / ncol))
     axes = fig.subplots(nrow, ncol, squeeze=False, sharex=True)
     units = units or {}
