@@ -133,12 +133,13 @@ def test_complex_solve_equals_modal_superposition_left_right_eigenvectors(torsio
 
 
 def test_non_symmetric_bearings_and_gyroscopics_are_really_in_the_model():
-    """Guard for (a), (b): K_r is non-symmetric, G_r != 0 and skew at speed, C_r symmetric-ish != 0."""
+    """Guard for (a), (b): K_r is non-symmetric, G_r is non-zero and skew at speed, C_r is non-zero."""
     model = train(True)
     red = model.reduced(SPEED)
     assert np.abs(red.K - red.K.T).max() > 1e6
     assert np.abs(red.G).max() > 1.0
     np.testing.assert_allclose(red.G, -red.G.T, atol=1e-12 * np.abs(red.G).max())
+    assert np.abs(red.C).max() > 100.0
 
 
 def test_unbalance_response_tends_to_static_deflection_at_low_speed():

@@ -7,8 +7,8 @@ modes split off). References:
 * pinned-pinned, k = n pi / L:
   - Rayleigh beam (shear = False; the consistent mass always carries rotary inertia rho I):
     omega^2 = EI k^4 / (rho A (1 + (I/A) k^2)).  (Plain Euler-Bernoulli, omega = k^2 sqrt(EI/rho A),
-    differs from it by the rotary-inertia factor 1/sqrt(1 + r^2 k^2), r^2 = I/A = d^2/16: 0.15 %
-    for the 3rd mode of the slender beam; that deviation is checked too.)
+    differs from it by the rotary-inertia factor 1/sqrt(1 + r^2 k^2), r^2 = I/A = d^2/16:
+    0.08 %, 0.31 %, 0.69 % for modes 1-3 of the slender beam; that deviation is checked too.)
   - Timoshenko (shear = True): lower root omega^2 of
     (rho A w^2 - kGA k^2)(rho I w^2 - EI k^2 - kGA) - (kGA k)^2 = 0, kappa from shear_factor.
 * free-free: Rayleigh and Timoshenko beams solved exactly by a transfer matrix: the ODE
@@ -19,6 +19,12 @@ modes split off). References:
 * axial bar fixed-free omega = (2n-1) pi/(2L) sqrt(E/rho), torsion free-free omega = n pi/L
   sqrt(G/rho); the linear consistent-mass element also obeys the exact discrete dispersion
   relation omega_h^2 = 6 c^2/h^2 (1 - cos kh)/(2 + cos kh).
+
+Convergence (2, 4, 8, 16, 32 elements): shear = False converges like h^4 and is < 1e-4 (about
+5e-6 to 1e-5) at 32 elements. shear = True converges like h^2 (measured ratio 4.0-4.4 per
+halving): the interdependent-interpolation Timoshenko element has a piecewise-constant shear
+strain. Its raw error at 32 elements is 1.5e-4 (L/d = 20) to 1.9e-3 (L/d = 5); the Richardson
+value (4 f_32 - f_16)/3 is within 3e-5 of the exact roots, which shows the limit is exact.
 """
 
 import functools

@@ -30,6 +30,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 RPM = np.pi / 30.0  # rad/s per rpm
 DPI = 100
@@ -357,14 +358,14 @@ def response_figure(speeds, rows, nodes, path=None, *, title=None, bearing_names
         for j in range(len(nodes)):
             ax = axes[ki][j]
             if ax.lines:
-                ax.set_yscale("log")
+                _log_y(ax)
             else:
                 ax.text(0.5, 0.5, "identically zero\n(rigidly held)", transform=ax.transAxes, ha="center",
                         va="center", color="0.4", fontsize=9)
                 ax.set_yticks([])
             if mark_rpm is not None:
                 ax.axvline(mark_rpm, color="0.5", lw=0.8, ls=":")
-            ax.grid(True, which="both", alpha=0.25)
+            ax.grid(True, alpha=0.25)
             if ki == 0:
                 ax.set_title(names[j], fontsize=10)
             if j == 0:
@@ -481,7 +482,7 @@ def bode_data(sys, omega, input=None, outputs=None) -> dict:
         outputs = [n for n in out_names if n.rsplit("_", 1)[-1] in ("x", "y", "z", "theta")]
     omega = np.asarray(omega, dtype=float)
     fr = control.frequency_response(sys, omega)
-    H = np.asarray(fr.fresp)
+    H = np.asarray(fr.frdata if hasattr(fr, "frdata") else fr.fresp)
     if H.ndim == 1:
         H = H.reshape(1, 1, -1)
     j = in_names.index(input)
@@ -517,7 +518,8 @@ def bode_figure(sys, path=None, *, omega=None, input=None, outputs=None, mark_hz
             mag = d["magnitude"][n]
             col = CASE_COLORS[i % len(CASE_COLORS)]
             if np.any(mag > 0):
-                axes[0][c].loglog(d["freq_hz"], np.where(mag > 0, mag, np.nan), color=col, lw=1.2, label=n)
+                axes[0][c].semilogx(d["freq_hz"], np.where(mag > 0, mag, np.nan), color=col, lw=1.2, label=n)
+                _log_y(axes[0][c])
                 ph = np.array(d["phase_deg"][n], dtype=float)
                 ph[1:][np.abs(np.diff(ph)) > 180] = np.nan  # no vertical line at a wrap
                 axes[1][c].semilogx(d["freq_hz"], ph, color=col, lw=1.2, label=n)
@@ -528,7 +530,7 @@ def bode_figure(sys, path=None, *, omega=None, input=None, outputs=None, mark_hz
         axes[1][c].set_yticks([-180, -90, 0, 90, 180])
         axes[1][c].set_xlabel("frequency (Hz)")
         for r in (0, 1):
-            axes[r][c].grid(True, which="both", alpha=0.25)
+            axes[r][c].grid(True, alpha=0.25)
             if mark_hz is not None:
                 axes[r][c].axvline(mark_hz, color="0.4", lw=0.8, ls=":")
         if axes[0][c].lines:
@@ -625,7 +627,7 @@ def study_figure(points, param_names, columns, path=None, *, title=None, ylabel=
             if not numeric:
                 ax.set_xticks(xs, [_label(p[p1]) for p in sel])
             if log:
-                ax.set_yscale("log")
+                _log_y(ax)
             ax.set_xlabel(p1)
             if g is not None:
                 ax.set_title(f"{param_names[1]} = {_label(g)}", fontsize=10)
@@ -634,6 +636,13 @@ def study_figure(points, param_names, columns, path=None, *, title=None, ylabel=
         axes[-1].legend(fontsize=8, loc="best", ncol=1 + len(columns) // 10)
     fig.suptitle(title or "Study")
     return _result("study", fig, data, path, formats)
+
+
+def _log_y(ax):
+    """Log y axis with decade ticks only (many minor ticks over 5+ decades cost seconds per draw)."""
+    ax.set_yscale("log")
+    ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=7))
+    ax.yaxis.set_minor_locator(NullLocator())
 
 
 def _sort_key(v):

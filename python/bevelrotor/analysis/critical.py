@@ -108,7 +108,7 @@ class CriticalSpeed:
 
 
 def critical_speeds(model, order: int = 1, count: int | None = None, speed_max: float | None = None,
-                    samples: int = 241, xtol: float = 1e-4, progress=None) -> list[CriticalSpeed]:
+                    samples: int = 241, xtol: float = 1e-7, progress=None) -> list[CriticalSpeed]:
     """Critical speeds of order ``order`` in (0, speed_max] [rad/s], ascending.
 
     Parameters
