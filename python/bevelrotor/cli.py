@@ -251,6 +251,10 @@ def cmd_paper(args):
 
         if args.sweep_points < 3 or args.campbell_points < 3:
             raise BevelRotorError("--sweep-points and --campbell-points must be >= 3")
+        bad = set(args.crosscheck_masters.split(",")) - {"fmpy", "libcosim", "rumoca"}
+        if bad:
+            raise BevelRotorError(f"--crosscheck-masters: unknown {', '.join(sorted(bad))} "
+                                  "(a comma list of fmpy, libcosim, rumoca)")
         steps += report.N_STEPS
     pr = _progress(args, "paper report" if args.out else "paper tables", steps)
     tables = paper.all_tables(progress=pr)
@@ -266,13 +270,19 @@ def cmd_paper(args):
             (out / f"{key}.md").write_text(f"{TITLES[key]}\n\n{markdown_table(h, rows)}\n")
             md.append(f"## {TITLES[key]}\n\n{markdown_table(h, rows)}\n")
         (out / "tables.md").write_text("\n".join(md))
-        cmd = f"bevelrotor paper --out {out}" + (f" --sweep-points {args.sweep_points}" if args.sweep_points != 120
-                                                  else "") + (f" --campbell-points {args.campbell_points}"
-                                                              if args.campbell_points != 91 else "") + (
-            " --no-crosscheck" if args.no_crosscheck else "")
+        cmd = ["bevelrotor paper --out", str(out)]
+        if args.sweep_points != 120:
+            cmd.append(f"--sweep-points {args.sweep_points}")
+        if args.campbell_points != 91:
+            cmd.append(f"--campbell-points {args.campbell_points}")
+        if args.no_crosscheck:
+            cmd.append("--no-crosscheck")
+        elif args.crosscheck_masters != "fmpy,libcosim,rumoca":
+            cmd.append(f"--crosscheck-masters {args.crosscheck_masters}")
+        masters = tuple(m.strip() for m in args.crosscheck_masters.split(",") if m.strip())
         rep = report.write_report(out, tables=tables, progress=pr, sweep_points=args.sweep_points,
                                   campbell_points=args.campbell_points, crosscheck=not args.no_crosscheck,
-                                  command=cmd)
+                                  crosscheck_masters=masters, command=" ".join(cmd))
     pr.close()
     if args.json:
         print(json.dumps(tables, indent=2))
@@ -335,6 +345,8 @@ def build_parser():
                     help="speeds of the report's response and stability sweeps (default 120)")
     sp.add_argument("--campbell-points", type=int, default=91, help="speeds of the Campbell diagram (default 91)")
     sp.add_argument("--no-crosscheck", action="store_true", help="skip the FMU time-domain cross-check (~20 s)")
+    sp.add_argument("--crosscheck-masters", default="fmpy,libcosim,rumoca",
+                    help="time-domain runs of the report's cross-check (default fmpy,libcosim,rumoca)")
     sp.add_argument("--quiet", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_paper)
     _register_extra(sub)

@@ -218,7 +218,7 @@ def campbell_figure(cb, path=None, *, critical=None, orders=(1,), fmax_hz=None, 
                 Line2D([], [], color="0.35", lw=1.0, label="N x speed"),
                 Line2D([], [], marker="o", ls="none", mfc="white", mec="black",
                        label="critical speed" + (" (interpolated)" if critical is None else ""))]
-    ax.legend(handles=handles, loc="upper left", fontsize=9, framealpha=0.9)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, borderaxespad=0)
     data = {"speeds_rpm": rpm, "frequency_hz": fhz, "whirl": np.asarray(cb.whirl), "shares": np.asarray(cb.shares),
             "dominant": [[_GROUP_NAMES[d] for d in row] for row in dom], "modes_plotted": plotted,
             "orders": list(lines), "critical": marks, "fmax_hz": top}

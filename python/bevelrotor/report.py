@@ -21,6 +21,7 @@ from __future__ import annotations
 import base64
 import datetime
 import html
+import math
 import os
 import platform
 import re
@@ -121,8 +122,11 @@ class Doc:
             elif kind == "figure":
                 _, name, ttl, caption, files = b
                 png = next((f for f in files if f.suffix == ".png"), None)
-                data = base64.b64encode(Path(png).read_bytes()).decode("ascii")
-                body.append(f'<figure id="fig-{name}"><img alt="{html.escape(ttl)}" src="data:image/png;base64,{data}">'
+                raw = Path(png).read_bytes()
+                width = int.from_bytes(raw[16:20], "big")  # PNG IHDR: never scale a figure up
+                data = base64.b64encode(raw).decode("ascii")
+                body.append(f'<figure id="fig-{name}"><img alt="{html.escape(ttl)}" style="max-width: {width}px" '
+                            f'src="data:image/png;base64,{data}">'
                             f"<figcaption><b>{_inline(ttl)}.</b> {_inline(caption)}</figcaption></figure>")
         return _HTML.format(title=html.escape(title), body="\n".join(body))
 
@@ -140,7 +144,7 @@ h3 {{ font-size: 1.08em; margin-top: 1.6em; }}
 nav {{ background: #f5f5f0; border: 1px solid #ddd; padding: .6em 1.2em; font-size: .95em; }}
 nav ol {{ margin: .3em 0; columns: 2; }}
 .tbl {{ margin: 1.2em 0; overflow-x: auto; }}
-table {{ border-collapse: collapse; font-family: "DejaVu Sans", Arial, sans-serif; font-size: .86em; margin: 0 auto; }}
+table {{ border-collapse: collapse; font-family: "DejaVu Sans", Arial, sans-serif; font-size: .86em; margin: 0; }}
 caption {{ caption-side: top; text-align: left; font-weight: bold; padding: .3em 0; font-family: "DejaVu Serif", Georgia, serif;
           font-size: 1.05em; }}
 th, td {{ padding: .22em .7em; border-bottom: 1px solid #ddd; }}
@@ -227,15 +231,27 @@ def _bearing_rows(model, speed):
     for i, s in enumerate([s for s in model.supports if isinstance(s, OilFilmBearing)]):
         K, C = s.coefficients(rs)
         st = s.static_state(rs)
-        rows.append([f"{i + 1} ({s.spec.name})", s.node, s.kind, speed / RPM, s.own_speed(rs) / RPM, s.load,
-                     st.get("eccentricity"), *np.asarray(K).ravel().tolist(), *np.asarray(C).ravel().tolist()])
+        rows.append([i + 1, s.node, s.kind.replace("_", " "), speed / RPM, s.own_speed(rs) / RPM, s.load,
+                     st.get("eccentricity"), *[float(f"{v:.4g}") for v in np.asarray(K).ravel()],
+                     *[float(f"{v:.4g}") for v in np.asarray(C).ravel()]])
     return rows
+
+
+def _k(v):
+    """Stiffness as 0, 1e5, 1e6 ..."""
+    if v is None:
+        return "∞"
+    if v == 0:
+        return "0"
+    e = math.floor(math.log10(abs(v)))
+    m = v / 10**e
+    return f"{m:g}e{e}" if abs(m - 1) > 1e-12 else f"1e{e}"
 
 
 def _support_text(spec):
     p = dict(spec.params)
     if "pad_arc" in p:
-        p["pad_arc_deg"] = float(np.degrees(p.pop("pad_arc")))
+        p["pad_arc_deg"] = round(float(np.degrees(p.pop("pad_arc"))), 6)
     if p.get("load") is None:
         p.pop("load", None)
     return f"{spec.name or spec.kind} (node {spec.node}, {spec.kind}" + (
@@ -243,7 +259,8 @@ def _support_text(spec):
 
 
 def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 120, campbell_points: int = 91,
-                 crosscheck: bool = True, progress=None, command: str = "bevelrotor paper --out DIR") -> Report:
+                 crosscheck: bool = True, crosscheck_masters=("fmpy", "libcosim", "rumoca"), progress=None,
+                 command: str = "bevelrotor paper --out DIR") -> Report:
     """Compute everything and write ``out/report.md``, ``out/report.html`` and ``out/figures/``.
 
     Parameters
@@ -255,8 +272,12 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     campbell_points : int
         Speeds of the Campbell diagram (0..18000 rpm).
     crosscheck : bool
-        Run the FMU / Modelica time-domain cross-check (about 20 s); False writes the section with
-        "not run (disabled)".
+        Run the FMU / Modelica time-domain cross-check (about 20 s with all three masters); False
+        writes the section with "not run (disabled)".
+    crosscheck_masters : tuple of str
+        Time-domain runs of the cross-check: "fmpy" (the FMU, co-simulation), "libcosim" (the same
+        FMU), "rumoca" (the Modelica source). If they fail, the report retries with fmpy alone
+        and says so.
     progress : callable, optional
         Called once per step (``progress()``), :data:`N_STEPS` times in all.
     """
@@ -285,14 +306,14 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     op = OPERATING_RPM * RPM
     th0 = tables["table3"].get("beta0")
     summ = {"rigid": m_r.summary(), "oilfilm": m_o.summary()}
-    rigid_counts = [["rigid journals, rigid axial stop at node 1 (Tables 2)", modes(m_r, 0.0, shapes=False).n_rigid],
+    rigid_counts = [["rigid journals, rigid axial stop at node 1 (Table 2)", modes(m_r, 0.0, shapes=False).n_rigid],
                     ["oil-film bearings, rigid axial stop at node 1 (Tables 3-9), 2800 rpm",
                      modes(m_o, op, shapes=False).n_rigid]]
     for key, (ka, kt) in paper.TABLE10_CASES.items():
         from bevelrotor.system import RotorTrain
 
         mb = RotorTrain(paper.with_boundary(sc_r.train, ka, kt))
-        rigid_counts.append([f"rigid journals, k_a = {fmt(ka)} N/m, k_t = {fmt(kt)} N m/rad (Table 10 {key})",
+        rigid_counts.append([f"rigid journals, k_a = {_k(ka)} N/m, k_t = {_k(kt)} N m/rad (Table 10)",
                              modes(mb, 0.0, shapes=False).n_rigid])
     mesh_rows = []
     for b in paper.BETAS:
@@ -329,7 +350,8 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     for i, c in enumerate(crit):
         g = plots.group_shares(c.shares)
         crit_rows.append([i + 1, "yes" if (i + 1) in TABLE2_ORDINALS else "", c.rpm, c.frequency / (2 * np.pi),
-                          plots.whirl_name(c.whirl), *(100 * np.asarray(c.shares)), ["lateral", "axial", "torsional"][
+                          plots.whirl_name(c.whirl), *np.round(100 * np.asarray(c.shares), 1).tolist(),
+                          ["lateral", "axial", "torsional"][
                               int(np.argmax(g))]])
     steps.tick()
     steps.mark("Campbell diagram")
@@ -413,7 +435,8 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
             xc_err = f"bevelrotor.harness.crosscheck not importable: {type(e).__name__}: {e}"
         else:
             errs = []
-            for masters in (("fmpy", "libcosim", "rumoca"), ("fmpy",)):
+            tries = [tuple(crosscheck_masters)] + ([("fmpy",)] if tuple(crosscheck_masters) != ("fmpy",) else [])
+            for masters in tries:
                 try:
                     xc = run_xc(str(Path(root) / "paper_oilfilm.toml"), OPERATING_RPM, masters=masters)
                     break
@@ -465,12 +488,17 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
               note=f"rms {rms:.2f} %, max {mx:.2f} % over the eight fitted speeds (8 data, 6 unknown lengths).")
     doc.table("Table S5. Gear-mesh coefficients of eq. (5) (a1 x1 + b1 y1 + c1 z1 + d1 θ1 = a2 x2 + ...)",
               ["β (deg)", "a1", "b1", "c1", "d1 (m)", "a2", "b2", "c2", "d2 (m)", "ratio Ω2/Ω1"], mesh_rows)
-    doc.table("Table S6. Oil-film bearing coefficients at the analysed speeds (β = 0): the operating speed of "
-              "Tables 4-9 and the Table 3 threshold", ["bearing", "node", "kind", "rotor 1 (rpm)", "own rotor (rpm)",
-              "load (N)", "eccentricity", "Kxx (N/m)", "Kxy", "Kyx", "Kyy", "Cxx (N s/m)", "Cxy", "Cyx", "Cyy"],
-              bearing_rows, note="Coefficients in each rotor's own frame, dF = -(K dq + C dq'), at the speed of the "
-              "rotor carrying the bearing; tilting-pad bearings condensed at the synchronous whirl frequency. "
-              "Static loads from gravity statics of each rotor on its two bearings.")
+    head = ["bearing", "node", "kind", "rotor 1 (rpm)", "own rotor (rpm)"]
+    doc.table("Table S6a. Oil-film bearings at the analysed speeds (β = 0), the operating speed of Tables 4-9 and "
+              "the Table 3 threshold: static load, eccentricity ratio and stiffness coefficients (N/m)",
+              head + ["load (N)", "eccentricity", "Kxx", "Kxy", "Kyx", "Kyy"], [r[:11] for r in bearing_rows],
+              note="Eccentricity ratio: journal displacement over the radial clearance (tilting pads: over the "
+              "pivot-circle clearance; it may exceed 1 there, the journal can move between two pads).")
+    doc.table("Table S6b. Damping coefficients (N s/m) of the same bearings and speeds",
+              head + ["Cxx", "Cxy", "Cyx", "Cyy"], [r[:5] + r[11:] for r in bearing_rows],
+              note="Coefficients in each rotor's own frame, dF = -(K dq + C dq'), at the speed of the rotor carrying "
+              "the bearing; tilting pads condensed at the synchronous whirl frequency. Static loads from gravity "
+              "statics of each rotor on its two bearings.")
     doc.h(3, "Assumptions (what the paper does not give)")
     tp = next((s for s in sc_o.train.supports if s.kind == "tilting_pad"), None)
     doc.ul([
@@ -526,7 +554,7 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
                f"Amplitude at the four bearings against rotor-1 speed ({len(speeds)} speeds, 100-6000 rpm), oil-film "
                f"bearings, β = 0, three boundary cases: {cases}. Axial at bearing 1 is identically zero with the "
                f"rigid axial stop and is not drawn on the log axis. Dotted line: 2800 rpm; there the first case "
-               f"equals Tables 4-6, β = 0 (largest relative difference {consistency:.1e}).",
+               f"equals Tables 4-6, β = 0 ({_diff_text(consistency)}).",
                figs["response_unbalance"].files)
     doc.figure("response_torque", "Figure 6. Response to the torque of eq. (18) (cf. the paper's Figure 7)",
                "As Figure 5, for M = M0 sin(Ω t), M0 = 100 N m on gear 1; at 2800 rpm the first case equals "
@@ -586,6 +614,10 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
 
 _XC_METHODS = ("control_freqresp", "fmu_fmpy_cs", "fmu_libcosim", "modelica_rumoca")
 _XC_UNITS = {"lateral": "m", "axial": "m", "torsional": "rad", "angular_velocity": "rad/s", "mesh_force": "N"}
+
+
+def _diff_text(d):
+    return "identical" if d == 0 else f"largest relative difference {d:.1e}"
 
 
 def _paper_table(doc, key, value, note=None):

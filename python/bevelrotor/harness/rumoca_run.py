@@ -15,9 +15,11 @@ What this relies on (found by experiment with rumoca 0.10.2, see ``docs/modelica
   fast-follower ... not yet available", not even constants), so a model with free inputs must be
   wrapped with input equations (``<name>_Test.mo`` from :func:`bevelrotor.export.modelica.write_modelica`).
 * Solvers: ``"bdf"`` (variable-order BDF of the Rust crate diffsol, the choice of ``"auto"``) and
-  ``"rk-like"`` (explicit Dormand-Prince 5(4), adaptive). Default tolerances are rtol = atol =
-  1e-6, which gives ~4e-3 relative error on the lightly damped demo model; use the tight defaults
-  of :data:`DEFAULT_RTOL` / :data:`DEFAULT_ATOL` here.
+  ``"rk-like"`` (explicit Dormand-Prince 5(4), adaptive). rumoca's default tolerances are rtol =
+  atol = 1e-6, which gives ~4e-3 relative error on the lightly damped demo model; this module uses
+  :data:`DEFAULT_RTOL` / :data:`DEFAULT_ATOL`. On the lightly damped test models (eigenvalues up to
+  1e5 rad/s) ``"rk-like"`` was both faster (94 states, 2 s: ~20 s vs ~90 s) and more accurate
+  (1e-10..5e-8 vs 1e-8..4e-7) than ``"bdf"``, hence :data:`DEFAULT_SOLVER`.
 """
 
 from __future__ import annotations
