@@ -172,11 +172,15 @@ def cmd_critical(args):
     pr = _progress(args, "critical speeds", 1)
     cs = critical_speeds(model, order=args.order, count=count, speed_max=top, progress=pr)
     pr.close()
-    data = {"order": args.order, "critical_speeds": [c.as_dict() for c in cs]}
+    from bevelrotor.analysis.modal import modes
+
+    n_rigid = modes(model, cs[0].speed if cs else 0.0, shapes=False).n_rigid
+    data = {"order": args.order, "rigid_body_modes": n_rigid, "critical_speeds": [c.as_dict() for c in cs]}
     rows = [[i + 1, c.rpm, c.frequency / (2 * np.pi), c.as_dict()["whirl"], c.direction, *c.shares]
             for i, c in enumerate(cs)]
     _emit(args, data, text_table(["#", "speed (rpm)", "f (Hz)", "whirl", "dominant", "lat x", "lat y", "axial", "tors"],
-                                 rows, f"critical speeds of order {args.order} (rpm of rotor 1)"))
+                                 rows, f"critical speeds of order {args.order} (rpm of rotor 1); "
+                                       f"{n_rigid} rigid-body modes excluded"))
 
 
 def cmd_campbell(args):

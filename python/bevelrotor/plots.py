@@ -400,6 +400,7 @@ def stability_figure(speeds, curves, path=None, *, thresholds=None, title=None, 
     ax = fig.add_subplot()
     rpm = np.asarray(speeds) / RPM
     data = {"speeds_rpm": rpm, "max_real_part": {}, "threshold_rpm": {}}
+    marks = {}  # thresholds equal to 0.5 rpm share one label
     for i, (lab, c) in enumerate(curves.items()):
         c = np.asarray(c, dtype=float)
         data["max_real_part"][lab] = c
@@ -409,8 +410,12 @@ def stability_figure(speeds, curves, path=None, *, thresholds=None, title=None, 
         data["threshold_rpm"][lab] = th
         if th is not None:
             ax.axvline(th, color=col, lw=1.0, ls=CASE_STYLES[i % len(CASE_STYLES)], alpha=0.8)
-            ax.annotate(f"{lab + ': ' if lab else ''}threshold {th:.0f} rpm", (th, 0), xytext=(6, 12 + 14 * i),
-                        textcoords="offset points", fontsize=9, color=col)
+            key = next((k for k in marks if abs(k - th) < 0.5), th)
+            marks.setdefault(key, []).append((lab, col))
+    for j, (th, labs) in enumerate(sorted(marks.items())):
+        names = ", ".join(lab for lab, _ in labs if lab)
+        ax.annotate(f"{names + ': ' if names else ''}threshold {th:.0f} rpm", (th, 0), xytext=(6, 12 + 14 * j),
+                    textcoords="offset points", fontsize=9, color=labs[0][1] if len(labs) == 1 else "black")
     ax.axhline(0.0, color="black", lw=0.9)
     lo = min(np.nanmin(c) for c in data["max_real_part"].values())
     hi = max(np.nanmax(c) for c in data["max_real_part"].values())
@@ -470,7 +475,7 @@ def threshold_map_figure(table, path=None, *, lower_bound_rpm=None, upper_bound_
 def bode_data(sys, omega, input=None, outputs=None) -> dict:
     """Frequency response of a python-control system from ``input`` to each of ``outputs``.
 
-    Returns ``freq_hz``, ``omega`` [rad/s], and dicts name -> ``magnitude`` (output unit per
+    Returns ``freq_hz``, ``omega`` [rad/s] (ascending), and dicts name -> ``magnitude`` (output unit per
     input unit), ``phase_deg`` (in (-180, 180]) and ``complex``.
     """
     import control
@@ -486,6 +491,7 @@ def bode_data(sys, omega, input=None, outputs=None) -> dict:
     if H.ndim == 1:
         H = H.reshape(1, 1, -1)
     j = in_names.index(input)
+    omega = np.asarray(fr.omega, dtype=float)  # python-control returns the frequencies sorted
     data = {"input": input, "outputs": list(outputs), "omega": omega, "freq_hz": omega / (2 * np.pi),
             "magnitude": {}, "phase_deg": {}, "complex": {}}
     for name in outputs:

@@ -80,6 +80,20 @@ __all__ = ["TiltingPadBearing", "TiltingPadEquilibrium"]
 _WHO = "tilting-pad bearing"
 _N_PANELS = 8
 _N_GAUSS = 16
+_TWO_PI = 2.0 * math.pi
+_XG, _WG = np.polynomial.legendre.leggauss(_N_GAUSS)
+_PANEL_STEPS = np.arange(_N_PANELS + 1, dtype=float)
+_ARC_CANDIDATES = np.array([-1.0, 0.0, 1.0])
+# Nodes and weights of composite_gauss on [lo, lo + span], as fractions of span.
+_TAU = (((np.arange(_N_PANELS) + 0.5) / _N_PANELS)[:, None] + _XG / (2 * _N_PANELS)).ravel()
+_OMEGA_W = np.tile(_WG / (2 * _N_PANELS), _N_PANELS)
+# Entries (cc, cs, ss) = (0, 1, 2) of the 2x2 moment matrices, row-major.
+_VV_INDEX = np.array([2, 3, 3, 4])
+_VVD_INDEX = np.array([3, 2, 4, 3])
+_VVD_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])
+_MAX_NEWTON = 60  # per pad-tilt solve; then the bracketing reference method takes over
+_WARM_START_SIZE = 64  # stored solutions per bearing (starting guesses only)
+_WARM_START_RANGE = 3.0  # max |log| distance in nondimensional load to reuse one
 
 
 @dataclass
@@ -176,6 +190,20 @@ class TiltingPadBearing:
         k = np.arange(self.pads)
         shift = 0.0 if self.load_on_pad else math.pi / self.pads
         self.pivot_angles = -0.5 * math.pi + shift + 2.0 * math.pi * k / self.pads
+        # Per-pad constants of the vectorised film integration.
+        self._ct = np.cos(self.pivot_angles)
+        self._st = np.sin(self.pivot_angles)
+        self._lead = self.pivot_angles - self.pivot_offset * self.pad_arc
+        self._trail = self.pivot_angles + (1.0 - self.pivot_offset) * self.pad_arc
+        # A pad arc <= pi meets at most one positive-pressure arc of the sinusoid G.
+        self._n_arcs = 1 if self.pad_arc <= math.pi else 2
+        # basis (cos, sin, R sin(phi)) = T (cos, sin) per pad.
+        self._T = np.zeros((self.pads, 3, 2))
+        self._T[:, 0, 0] = self._T[:, 1, 1] = 1.0
+        self._T[:, 2, 0] = -self.radius * self._st
+        self._T[:, 2, 1] = self.radius * self._ct
+        self._starts = []  # nondimensional equilibria: starting guesses for Newton
+        self._r_unloaded = -math.inf  # largest r/c_p found beyond the fold (offset pivots)
 
     def __repr__(self):
         names = ("diameter", "length", "clearance_ratio", "viscosity", "pads", "pad_arc",
@@ -251,6 +279,114 @@ class TiltingPadBearing:
         K3 = r_ * np.einsum("in,jn,n->ij", basis, dpdu, w)
         C3 = r_ * np.einsum("in,jn,n->ij", basis, dpdv, w)
         return force, moment, K3, C3
+
+    # ------------------------------------------------------------------ all pads at once
+    def _films(self, idx, xe, ye, speed, vxe=None, vye=None, derivatives=0, check=True):
+        """Vectorised :meth:`_pad_film` for pads ``idx`` at *effective* journal positions.
+
+        ``idx`` (n,) pad indices (repeats allowed), ``xe, ye`` (n,) effective journal
+        position (``q + m c_p e_p + R delta e_t``), ``vxe, vye`` effective velocities
+        (default 0).  Same quadrature as :meth:`_pad_film` (composite Gauss-Legendre,
+        ``_N_PANELS`` x ``_N_GAUSS`` nodes on each positive-pressure arc), evaluated in one
+        numpy pass.  All coefficients are weighted sums of ``(cos, sin)`` and their products
+        over the nodes: with ``v = (cos, sin)``, ``v' = (-sin, cos)`` and the pad map
+        ``T = [[1, 0], [0, 1], [-R sin(theta_k), R cos(theta_k)]]`` (``basis = T v``),
+
+            K3 = R T [sum w1 v v'^T - sum w2 v v^T] T^T,   C3 = R T [sum w3 v v^T] T^T,
+
+        ``w1 = w (Omega/2) mu L^3/h^3``, ``w2 = 3 w G mu L^3/h^4``, ``w3 = w mu L^3/h^3``.
+        ``check=False`` skips the film-closure test (callers that stay inside ``u_max``).
+        Returns ``(F (n, 2), M (n,))``, plus ``K3 (n, 3, 3)`` for ``derivatives >= 1`` and
+        ``C3 (n, 3, 3)`` for ``derivatives >= 2``.
+        """
+        lead = self._lead[idx]
+        trail = self._trail[idx]
+        if check:
+            self._check_films(idx, xe, ye, lead, trail)
+        a = 0.5 * speed * xe
+        b = -0.5 * speed * ye
+        if vye is not None:
+            a = a - vye
+        if vxe is not None:
+            b = b - vxe
+        n = idx.size
+        # Positive-pressure arcs (as positive_film_arcs): -G = rho sin(theta + beta) > 0.
+        beta = np.arctan2(-b, -a)
+        if self._n_arcs == 1:
+            # A pad arc <= pi meets one positive half period of the sinusoid at most.
+            sigma = np.mod(lead + beta, _TWO_PI)
+            late = sigma >= math.pi  # the pad's leading edge is in a diverging film
+            lo = lead + late * (_TWO_PI - sigma)
+            span = np.minimum(trail, lo + (math.pi - (~late) * sigma)) - lo
+            span *= (span > 1e-14) & ((a != 0.0) | (b != 0.0))
+            theta = lo[:, None] + span[:, None] * _TAU
+            w = span[:, None] * _OMEGA_W
+        else:
+            kk = np.floor((lead + beta) / _TWO_PI)
+            base = _TWO_PI * (kk[:, None] + _ARC_CANDIDATES) - beta[:, None]
+            lo = np.maximum(lead[:, None], base)
+            span = np.minimum(trail[:, None], base + math.pi) - lo
+            valid = (span > 1e-14) & ((a != 0.0) | (b != 0.0))[:, None]
+            span = np.where(valid, span, 0.0)
+            pick = np.argsort(-span, axis=1, kind="stable")[:, : self._n_arcs]
+            span = np.take_along_axis(span, pick, axis=1)
+            lo = np.where(span > 0.0, np.take_along_axis(lo, pick, axis=1), lead[:, None])
+            theta = (lo[..., None] + span[..., None] * _TAU).reshape(n, -1)
+            w = (span[..., None] * _OMEGA_W).reshape(n, -1)
+        trig = np.empty((5,) + theta.shape)
+        cos_t = np.cos(theta, out=trig[0])
+        sin_t = np.sin(theta, out=trig[1])
+        h = self.pad_clearance - xe[:, None] * cos_t - ye[:, None] * sin_t
+        g = a[:, None] * sin_t + b[:, None] * cos_t
+        wih3 = w * (self.viscosity * self.length**3) / (h * h * h)
+        r_ = self.radius
+        ct, st = self._ct[idx], self._st[idx]
+        if not derivatives:
+            force = -r_ * np.einsum("nm,anm->na", np.maximum(-g, 0.0) * wih3, trig[:2])
+            moment = r_ * (-force[:, 0] * st + force[:, 1] * ct)
+            return force, moment
+        np.multiply(cos_t, cos_t, out=trig[2])
+        np.multiply(cos_t, sin_t, out=trig[3])
+        np.multiply(sin_t, sin_t, out=trig[4])
+        wts = np.empty((3,) + theta.shape)
+        np.multiply(np.maximum(-g, 0.0), wih3, out=wts[0])
+        wts[1] = wih3
+        np.multiply(wih3 / h, g, out=wts[2])
+        sums = np.einsum("anm,bnm->nab", wts, trig)  # (n, 3, 5): (p, w3, w2/3) x (c, s, cc, cs, ss)
+        force = -r_ * sums[:, 0, :2]
+        moment = r_ * (-force[:, 0] * st + force[:, 1] * ct)
+        # sum w1 v v'^T = (Omega/2) [[-cs, cc], [-ss, cs]],  sum w v v^T = [[cc, cs], [cs, ss]].
+        a12 = (0.5 * speed) * sums[:, 1, _VVD_INDEX] * _VVD_SIGN - 3.0 * sums[:, 2, _VV_INDEX]
+        T = self._T[idx]
+        Tt = T.transpose(0, 2, 1)
+        K3 = np.matmul(np.matmul(T, (r_ * a12).reshape(n, 2, 2)), Tt)
+        if derivatives < 2:
+            return force, moment, K3
+        C3 = np.matmul(np.matmul(T, (r_ * sums[:, 1, _VV_INDEX]).reshape(n, 2, 2)), Tt)
+        return force, moment, K3, C3
+
+    def _check_films(self, idx, xe, ye, lead, trail):
+        """Vectorised :meth:`_check_film`: raise unless h > 0 on every listed pad arc."""
+        rho = np.hypot(xe, ye)
+        zeta = np.arctan2(ye, xe)
+        rel = np.mod(zeta - lead, _TWO_PI)
+        closest = np.where(
+            rel <= trail - lead, rho, rho * np.maximum(np.cos(lead - zeta), np.cos(trail - zeta))
+        )
+        bad = closest >= self.pad_clearance
+        if bad.any():
+            j = int(np.argmax(bad))
+            raise BevelRotorError(
+                f"{_WHO}: journal position or tilt closes the film of pad {int(idx[j])} (x, y) "
+                f"effective = ({float(xe[j])!r}, {float(ye[j])!r}) m"
+            )
+
+    def _effective(self, idx, x, y, tilts):
+        """Effective journal positions (xe, ye) seen by pads ``idx`` with ``tilts``."""
+        pre = self.preload * self.pad_clearance
+        ct, st = self._ct[idx], self._st[idx]
+        rt = self.radius * tilts
+        return x + pre * ct - rt * st, y + pre * st + rt * ct
 
     def _check_film(self, k, xe, ye, lead, trail):
         """Raise unless h > 0 on the whole arc of pad k (max of a sinusoid on an arc)."""
@@ -345,16 +481,29 @@ class TiltingPadBearing:
         return arr
 
     # ------------------------------------------------------------------ pad equilibrium
+    def _u_max(self, r_eff):
+        """Tangential position ``u`` at which the film of a pad with approach ``r_eff`` closes."""
+        cp = self.pad_clearance
+        phi_t = (1.0 - self.pivot_offset) * self.pad_arc
+        r_eff = np.asarray(r_eff, dtype=float)
+        inside = np.arccos(np.clip(r_eff / cp, -1.0, 1.0)) <= phi_t
+        return np.where(
+            inside,
+            np.sqrt(np.maximum(cp * cp - r_eff * r_eff, 0.0)),
+            (cp - r_eff * math.cos(phi_t)) / math.sin(phi_t),
+        )
+
     def _tilt_equilibrium(self, k, x, y, speed):
         """Tilt [rad] with zero pivot moment for pad k, or NaN if the pad is unloaded.
 
-        The film depends on ``r`` (approach towards the pad, incl. preload) and
-        ``u = q . e_t + R tilt``; the stable root of ``M(u)`` (``dM/du < 0``) is returned.
-        For ``r > 0``: at ``u = 0`` the film converges only ahead of the pivot (``M > 0``) and
-        ``M -> -inf`` as the film closes on the trailing side, with one root in between.
-        For ``r <= 0`` and ``pivot_offset <= 0.5`` no loaded equilibrium exists; for an offset
-        pivot (> 0.5) the loaded branch survives a small retreat of the journal down to a
-        fold, located from the maximum of ``M(u)``.
+        Bracketing reference method (used where the Newton iteration of :meth:`_solve_pads`
+        has no trusted answer).  The film depends on ``r`` (approach towards the pad, incl.
+        preload) and ``u = q . e_t + R tilt``; the stable root of ``M(u)`` (``dM/du < 0``) is
+        returned.  For ``r > 0``: at ``u = 0`` the film converges only ahead of the pivot
+        (``M > 0``) and ``M -> -inf`` as the film closes on the trailing side, with one root
+        in between.  For ``r <= 0`` and ``pivot_offset <= 0.5`` no loaded equilibrium
+        exists; for an offset pivot (> 0.5) the loaded branch survives a small retreat of the
+        journal down to a fold, located from the maximum of ``M(u)``.
         """
         tp = self.pivot_angles[k]
         ct, st = math.cos(tp), math.sin(tp)
@@ -382,7 +531,8 @@ class TiltingPadBearing:
         lo = 0.0
         if not approaching:
             grid = np.linspace(0.0, hi, 41)[1:-1]
-            values = np.array([moment(u) for u in grid])
+            idx = np.full(grid.size, k)
+            values = self._films(idx, *self._effective(idx, x, y, (grid - s_j) / r_), speed)[1]
             j = int(np.argmax(values))
             if values[j] <= 0.0:
                 res = minimize_scalar(
@@ -403,6 +553,118 @@ class TiltingPadBearing:
         u = brentq(moment, lo, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
         return (u - s_j) / r_
 
+    def _solve_pads(self, x, y, speed, guess=None):
+        """Re-equilibrate all pads at journal centre ``(x, y)``: the fast path.
+
+        The stable root of each loaded pad's pivot moment is found by a safeguarded Newton
+        iteration, vectorised over the pads, on ``f(u) = M(u) (u_max - u)^2`` (same root;
+        the factor removes the pole of ``M`` where the film closes), using the analytical
+        ``dM/du``.  It stops when the Newton correction is below the reference tolerance
+        (``1e-14 c_p + 4 eps |u|``) and keeps the last evaluated point, so forces, moments
+        and ``K3`` are consistent with the returned tilts.  A root is accepted only with
+        ``dM/du < 0`` (the stable, loaded branch, unique on ``(0, u_max)``); anything else
+        falls back to the bracketing :meth:`_tilt_equilibrium`.
+
+        ``guess`` (N,) start tilts [rad], NaN = none (then a fraction of ``u_max``).
+        Returns tilts (N,) (NaN = unloaded), forces (N, 2), moments (N,), ``K3`` (N, 3, 3)
+        (zero for unloaded pads).
+        """
+        n = self.pads
+        cp = self.pad_clearance
+        r_ = self.radius
+        ct, st = self._ct, self._st
+        r_all = x * ct + y * st + self.preload * cp
+        s_all = -x * st + y * ct
+        tilts = np.full(n, math.nan)
+        forces = np.zeros((n, 2))
+        moments = np.zeros(n)
+        K3 = np.zeros((n, 3, 3))
+        touch = r_all >= cp
+        if touch.any():
+            k = int(np.argmax(touch))
+            raise BevelRotorError(
+                f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m"
+            )
+        approaching = r_all > 1e-12 * cp
+        cand = approaching.copy()
+        if self.pivot_offset > 0.5:
+            # Offset pivot: a retreating pad may still be on its loaded branch (above the
+            # fold).  All pads share one geometry, and the fold is a single threshold of
+            # r/c_p: an approach at or below one already found unloaded is unloaded too.
+            cand |= (r_all > -cp) & (r_all > self._r_unloaded * cp)
+        idx = np.flatnonzero(cand)
+        if idx.size == 0:
+            return tilts, forces, moments, K3
+        r = r_all[idx]
+        s_j = s_all[idx]
+        u_max = self._u_max(r)
+        hi = u_max * (1.0 - 1e-9)
+        lo = np.zeros(idx.size)
+        # Start: the guess where it is inside the bracket, else a fraction of u_max.
+        u = np.where(r > 0.0, 0.4, 0.15) * u_max
+        if guess is not None:
+            ug = s_j + r_ * np.asarray(guess, dtype=float)[idx]
+            ok = np.isfinite(ug) & (ug > 0.0) & (ug < hi)
+            u = np.where(ok, ug, u)
+        tol_abs = 1e-14 * cp
+        eps4 = 4.0 * np.finfo(float).eps
+        act = np.arange(idx.size)
+        fallback = []
+        for _ in range(_MAX_NEWTON):
+            k_act = idx[act]
+            ua = u[act]
+            t_act = (ua - s_j[act]) / r_
+            try:
+                fa, ma, ka = self._films(k_act, *self._effective(k_act, x, y, t_act), speed,
+                                         derivatives=1)
+            except BevelRotorError:  # cannot happen inside (0, u_max); be safe
+                fallback.extend(act.tolist())
+                act = act[:0]
+                break
+            dm = -ka[:, 2, 2] / r_
+            d = u_max[act] - ua
+            f = ma * d * d
+            df = dm * d * d - 2.0 * ma * d
+            # The stable root lies to the right where M > 0 or M rises (left of the
+            # maximum), to the left where M < 0 and falls.
+            left = (f > 0.0) | (dm >= 0.0)
+            lo_a = np.where(left, np.maximum(lo[act], ua), lo[act])
+            hi_a = np.where(left, hi[act], np.minimum(hi[act], ua))
+            lo[act], hi[act] = lo_a, hi_a
+            newton = df < 0.0
+            step = np.where(newton, -f / np.where(newton, df, -1.0), 0.0)
+            tol = tol_abs + eps4 * np.abs(ua)
+            conv = newton & (dm < 0.0) & ((np.abs(step) <= tol) | (f == 0.0))
+            if conv.any():
+                kc = k_act[conv]
+                tilts[kc] = t_act[conv]
+                forces[kc] = fa[conv]
+                moments[kc] = ma[conv]
+                K3[kc] = ka[conv]
+            u_new = ua + step
+            inside = newton & (u_new > lo_a) & (u_new < hi_a)
+            u_new = np.where(inside, u_new, 0.5 * (lo_a + hi_a))
+            u[act] = u_new
+            # Give up on pads whose bracket collapsed without a stable root.
+            stuck = ~conv & (hi_a - lo_a <= tol)
+            fallback.extend(act[stuck].tolist())
+            act = act[~conv & ~stuck]
+            if act.size == 0:
+                break
+        fallback.extend(act.tolist())
+        for j in fallback:
+            k = int(idx[j])
+            t = self._tilt_equilibrium(k, x, y, speed)
+            if math.isnan(t):
+                if not r[j] > 1e-12 * cp:
+                    self._r_unloaded = max(self._r_unloaded, r[j] / cp)
+                continue
+            kk = np.array([k])
+            fk, mk, kk3 = self._films(kk, *self._effective(kk, x, y, np.array([t])), speed,
+                                      derivatives=1)
+            tilts[k], forces[k], moments[k], K3[k] = t, fk[0], mk[0], kk3[0]
+        return tilts, forces, moments, K3
+
     def equilibrate_pads(self, x, y, speed):
         """Pad tilts [rad] with zero film moment about every pivot (NaN = unloaded pad).
 
@@ -416,16 +678,11 @@ class TiltingPadBearing:
         omega = self._speed(speed)
         x = check_finite(_WHO, "x", x)
         y = check_finite(_WHO, "y", y)
-        return np.array([self._tilt_equilibrium(k, x, y, omega) for k in range(self.pads)])
+        return self._solve_pads(x, y, omega)[0]
 
     def _statics(self, x, y, speed):
         """Re-equilibrated tilts, pad forces (N, 2) [N] and moments (N,) [N m]."""
-        tilts = self.equilibrate_pads(x, y, speed)
-        forces = np.zeros((self.pads, 2))
-        moments = np.zeros(self.pads)
-        for k in np.flatnonzero(np.isfinite(tilts)):
-            forces[k], moments[k] = self._pad_film(k, x, y, tilts[k], speed)
-        return tilts, forces, moments
+        return self._solve_pads(x, y, speed)[:3]
 
     def static_force(self, x, y, speed):
         """Total film force ``(Fx, Fy)`` [N] on the journal at ``(x, y)`` [m] with all pads
@@ -433,35 +690,47 @@ class TiltingPadBearing:
         f = self._statics(x, y, speed)[1].sum(axis=0)
         return float(f[0]), float(f[1])
 
+    @staticmethod
+    def _condense(k3, c3, omega_w):
+        """Sum over pads of the condensed coefficients (K, C) from stacked ``k3``/``c3``."""
+        kqq, kqd, kdq, kdd = k3[:, :2, :2], k3[:, :2, 2], k3[:, 2, :2], k3[:, 2, 2]
+        if c3 is None:
+            return (kqq - kqd[:, :, None] * kdq[:, None, :] / kdd[:, None, None]).sum(axis=0), None
+        cqq, cqd, cdq, cdd = c3[:, :2, :2], c3[:, :2, 2], c3[:, 2, :2], c3[:, 2, 2]
+        if omega_w == 0.0:
+            # Static limit of the exact reduction; C from its first order in omega.
+            kk = kqd[:, :, None] * kdq[:, None, :]
+            K = kqq - kk / kdd[:, None, None]
+            C = (
+                cqq
+                - (cqd[:, :, None] * kdq[:, None, :] + kqd[:, :, None] * cdq[:, None, :])
+                / kdd[:, None, None]
+                + kk * (cdd / kdd**2)[:, None, None]
+            )
+            return K.sum(axis=0), C.sum(axis=0)
+        z = k3 + 1j * omega_w * c3
+        zr = z[:, :2, :2] - z[:, :2, 2][:, :, None] * z[:, 2, :2][:, None, :] / z[:, 2, 2][:, None, None]
+        zr = zr.sum(axis=0)
+        return zr.real, zr.imag / omega_w
+
     def _reduced(self, x, y, tilts, speed, omega_w):
         """Sum of condensed pad coefficients (K, C) at whirl frequency omega_w [rad/s]."""
-        K = np.zeros((2, 2))
-        C = np.zeros((2, 2))
-        for k in np.flatnonzero(np.isfinite(tilts)):
-            _, _, k3, c3 = self._pad_film(k, x, y, tilts[k], speed, derivatives=True)
-            kqq, kqd, kdq, kdd = k3[:2, :2], k3[:2, 2], k3[2, :2], k3[2, 2]
-            cqq, cqd, cdq, cdd = c3[:2, :2], c3[:2, 2], c3[2, :2], c3[2, 2]
-            if omega_w == 0.0:
-                # Static limit of the exact reduction; C from its first order in omega.
-                K += kqq - np.outer(kqd, kdq) / kdd
-                C += (
-                    cqq
-                    - (np.outer(cqd, kdq) + np.outer(kqd, cdq)) / kdd
-                    + np.outer(kqd, kdq) * cdd / kdd**2
-                )
-            else:
-                z = k3 + 1j * omega_w * c3
-                zr = z[:2, :2] - np.outer(z[:2, 2], z[2, :2]) / z[2, 2]
-                K += zr.real
-                C += zr.imag / omega_w
-        return K, C
+        idx = np.flatnonzero(np.isfinite(tilts))
+        if idx.size == 0:
+            return np.zeros((2, 2)), np.zeros((2, 2))
+        _, _, k3, c3 = self._films(idx, *self._effective(idx, x, y, tilts[idx]), speed,
+                                   derivatives=2)
+        return self._condense(k3, c3, omega_w)
 
     # ------------------------------------------------------------------ bearing level
     def equilibrium(self, load, speed, max_iter=60):
         """Journal position and pad tilts balancing the static load.
 
         Newton iteration on the journal position using the exact static reduced stiffness
-        as Jacobian (pads re-equilibrated at each iterate), with backtracking.
+        as Jacobian (pads re-equilibrated at each iterate), with backtracking.  The start is
+        the nearest earlier solution of this bearing in the nondimensional load
+        ``W / force_scale(speed)`` (the static problem depends on nothing else), else a
+        log-bisection along the load line.
 
         Parameters
         ----------
@@ -483,40 +752,19 @@ class TiltingPadBearing:
                 f"{_WHO}: load must be nonzero when preload is 0 and pivot_offset <= 0.5 "
                 f"(all pads unloaded, got {load!r})"
             )
-        target = np.array([0.0, w])
-        q = self._load_line_guess(w, omega)
-
-        def evaluate(pos):
-            state = self._statics(pos[0], pos[1], omega)
-            # Force level of the convergence test: preload forces count, not only W.
-            size = abs(w) + np.linalg.norm(state[1], axis=1).sum()
-            return state, state[1].sum(axis=0) - target, size
-
-        state, res, size = evaluate(q)
-        for it in range(max_iter + 1):
-            if np.linalg.norm(res) <= 1e-12 * size:
-                break
-            if it == max_iter:
-                raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
-            K, _ = self._reduced(q[0], q[1], state[0], omega, 0.0)
-            # F(q + dq) ~ F(q) - K dq = target.
-            dq = np.linalg.lstsq(K, res, rcond=None)[0]
-            lam = 1.0
-            while True:
-                trial = q + lam * dq
-                try:
-                    t_new, r_new, s_new = evaluate(trial)
-                    if np.linalg.norm(r_new) < (1.0 - 1e-4 * lam) * np.linalg.norm(res):
-                        break
-                except BevelRotorError:
-                    pass  # step left the admissible region: shorten it
-                lam *= 0.5
-                if lam < 1e-12:
-                    raise BevelRotorError(
-                        f"{_WHO}: static equilibrium not found for load {load!r} N"
-                    )
-            q, state, res, size = trial, t_new, r_new, s_new
-        tilts, forces, moments = state
+        zeta = w / self.force_scale(omega)
+        result = None
+        start = self._warm_start(zeta)
+        if start is not None:
+            try:
+                result = self._newton(w, omega, start[:2], start[2], max_iter, load)
+            except BevelRotorError:
+                result = None  # e.g. a pad set change on the way: start again, cold
+        if result is None:
+            q0, guess = self._load_line_guess(w, omega)
+            result = self._newton(w, omega, q0, guess, max_iter, load)
+        q, (tilts, forces, moments, _), it = result
+        self._remember(zeta, q, tilts)
         e = math.hypot(q[0], q[1])
         down = -1.0 if w >= 0 else 1.0  # unit load direction along y
         att = math.atan2(q[0] * -down, q[1] * down) if e > 0 else 0.0
@@ -532,30 +780,122 @@ class TiltingPadBearing:
             iterations=it,
         )
 
+    def _newton(self, w, omega, q, guess, max_iter, load):
+        """Newton iteration on the journal position (the reference scheme, fast pad solves).
+
+        Returns ``(q, (tilts, forces, moments, K3), iterations)``.
+        """
+        target = np.array([0.0, w])
+        q = np.asarray(q, dtype=float)
+
+        def evaluate(pos, tilt_guess):
+            state = self._solve_pads(pos[0], pos[1], omega, tilt_guess)
+            # Force level of the convergence test: preload forces count, not only W.
+            size = abs(w) + np.linalg.norm(state[1], axis=1).sum()
+            return state, state[1].sum(axis=0) - target, size
+
+        state, res, size = evaluate(q, guess)
+        for it in range(max_iter + 1):
+            if np.linalg.norm(res) <= 1e-12 * size:
+                break
+            if it == max_iter:
+                raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
+            tilts, _, _, k3 = state
+            loaded = np.isfinite(tilts)
+            K, _ = self._condense(k3[loaded], None, 0.0)
+            # F(q + dq) ~ F(q) - K dq = target.
+            dq = np.linalg.lstsq(K, res, rcond=None)[0]
+            # First-order tilt change of the loaded pads along dq (pad moment equations).
+            dtilt = np.full(self.pads, math.nan)
+            dtilt[loaded] = -(k3[loaded, 2, :2] @ dq) / k3[loaded, 2, 2]
+            lam = 1.0
+            res_norm = np.linalg.norm(res)
+            while True:
+                trial = q + lam * dq
+                try:
+                    s_new, r_new, z_new = evaluate(trial, tilts + lam * dtilt)
+                    if np.linalg.norm(r_new) < (1.0 - 1e-4 * lam) * res_norm:
+                        break
+                except BevelRotorError:
+                    pass  # step left the admissible region: shorten it
+                lam *= 0.5
+                if lam < 1e-12:
+                    raise BevelRotorError(
+                        f"{_WHO}: static equilibrium not found for load {load!r} N"
+                    )
+            q, state, res, size = trial, s_new, r_new, z_new
+        return q, state, it
+
+    def _warm_start(self, zeta):
+        """Start ``(x, y, tilts)`` from the stored solution nearest in nondimensional load.
+
+        Positions scale with ``c_p`` and ``R tilt / c_p`` is dimensionless; only a start
+        for Newton, never the answer.
+        """
+        if zeta == 0.0 or not self._starts:
+            return None
+        lz = math.log(abs(zeta))
+        best = None
+        for entry in self._starts:
+            if entry[0] == (zeta > 0.0):
+                dist = abs(entry[1] - lz)
+                if best is None or dist < best[0]:
+                    best = (dist, entry)
+        if best is None or best[0] > _WARM_START_RANGE:
+            return None
+        cp = self.pad_clearance
+        entry = best[1]
+        return entry[2] * cp, entry[3] * cp, entry[4] * (cp / self.radius)
+
+    def _remember(self, zeta, q, tilts):
+        if zeta == 0.0:
+            return
+        cp = self.pad_clearance
+        entry = (zeta > 0.0, math.log(abs(zeta)), q[0] / cp, q[1] / cp,
+                 tilts * (self.radius / cp))
+        self._starts.append(entry)
+        if len(self._starts) > _WARM_START_SIZE:
+            del self._starts[0]
+
     def _load_line_guess(self, w, omega):
         """Start for Newton: journal on the load line where the vertical film force ~ W.
 
         Log-bisection on the displacement: with zero preload a pad's force grows like the
         square root of the journal's approach, so Newton from a fixed start converges
-        slowly (or leaves the admissible region) at light loads.
+        slowly (or leaves the admissible region) at light loads.  Returns the start and the
+        pad tilts there (a start for the pad iterations).
         """
         if w == 0.0:
-            return np.zeros(2)
+            return np.zeros(2), None
         sgn = math.copysign(1.0, w)
         lo, hi = math.log(1e-12), math.log(2.0)  # displacement / c_b
+        cp, cb, r_ = self.pad_clearance, self.bearing_clearance, self.radius
+        ct, st = self._ct, self._st
+        u_frac = np.full(self.pads, math.nan)  # last pad solution, as a fraction of u_max
+        guess_lo = None
         for _ in range(40):
             mid = 0.5 * (lo + hi)
+            y = -sgn * math.exp(mid) * cb
+            # Start the pads at the fractions of u_max found at the previous point.
+            r_eff = y * st + self.preload * cp
+            guess = (u_frac * self._u_max(r_eff) - y * ct) / r_
             try:
-                fy = self.static_force(0.0, -sgn * math.exp(mid) * self.bearing_clearance, omega)[1]
-                too_far = sgn * fy > abs(w)
+                tilts, forces = self._solve_pads(0.0, y, omega, guess)[:2]
+                too_far = sgn * forces[:, 1].sum() > abs(w)
+                with np.errstate(invalid="ignore"):
+                    u_frac = (y * ct + r_ * tilts) / self._u_max(r_eff)
             except BevelRotorError:
                 too_far = True  # a pad film closes: beyond the equilibrium
-            lo, hi = (lo, mid) if too_far else (mid, hi)
+            if too_far:
+                hi = mid
+            else:
+                lo = mid
+                guess_lo = tilts
             # Within a factor 2, from below: Newton then converges monotonically on the
             # concave force-displacement curve and backtracking handles convex ones.
             if hi - lo < math.log(2.0):
                 break
-        return np.array([0.0, -sgn * math.exp(lo) * self.bearing_clearance])
+        return np.array([0.0, -sgn * math.exp(lo) * cb]), guess_lo
 
     def eccentricity(self, load, speed):
         """Static eccentricity ratio ``|q|/c_b`` [-] and attitude angle [rad] for ``load`` [N]
