@@ -1,0 +1,569 @@
+"""Parsing a raw scenario dict into the :mod:`bevelrotor.spec` dataclasses: :class:`Scenario`."""
+
+from __future__ import annotations
+
+import copy
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from bevelrotor.scenario.dump import dumps_toml
+from bevelrotor.scenario.schema import (
+    BEARING_KINDS,
+    DEFAULT_CRITICAL_COUNT,
+    DEG,
+    LINEAR_COEFFICIENTS,
+    RPM,
+    SUPPORT_KINDS,
+    _choice,
+    _Ctx,
+    _fmt_path,
+    _label,
+    _labels_text,
+    _number,
+    _show,
+    _Table,
+)
+from bevelrotor.spec import DIRECTIONS, Disk, Material, Mesh, Rotor, Segment, Support, Train
+
+# ---------------------------------------------------------------------------------------------
+# The result
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Scenario:
+    """A validated scenario.
+
+    Attributes
+    ----------
+    path : Path or None
+        The scenario file (resolved), None for :func:`parse_scenario`.
+    name, description : str
+    train : bevelrotor.spec.Train
+        SI units, angles in rad. Segments are in axial order. Support ``params`` per kind:
+        rigid ``{"directions": [...]}`` (in :data:`bevelrotor.spec.DIRECTIONS` order);
+        linear ``{"k": 2x2, "c": 2x2, "table": None}`` or, with a speed table,
+        ``{"k": None, "c": None, "table": [(speed [rad/s of the rotor carrying the node], k 2x2,
+        c 2x2), ...]}`` in increasing speed (use :func:`linear_coefficients`);
+        spring ``{"direction", "k", "c"}``; journal ``{"diameter", "length", "clearance_ratio",
+        "viscosity", "load"}`` (load [N] or None = from gravity statics); tilting_pad as journal
+        plus ``{"pads", "pad_arc" [rad], "pivot_offset", "preload", "load_on_pad"}``.
+    excitations : dict
+        Only the entries present: ``"unbalance": {"node", "mass_eccentricity" [kg m],
+        "phase" [rad]}``, ``"torque": {"node", "amplitude" [N m], "order" (int >= 1),
+        "phase" [rad]}``.
+    analysis : dict
+        ``{"speed": rad/s of rotor 1 or None, "speed_range": (lo, hi) rad/s or None,
+        "critical_count": int, "outputs": [node labels]}``.
+    raw : dict
+        The merged TOML dict after ``extends`` and overrides (``extends`` removed), suitable for
+        :func:`dumps_toml`.
+    files : list of Path
+        Every file read, the scenario file first, then its ``extends`` chain.
+    """
+
+    path: Path | None
+    name: str
+    description: str
+    train: Train
+    excitations: dict
+    analysis: dict
+    raw: dict
+    files: list = field(default_factory=list)
+
+    def to_toml(self) -> str:
+        """The merged scenario (after overrides) as TOML text; loads back to the same scenario."""
+        return dumps_toml(self.raw)
+
+
+# ---------------------------------------------------------------------------------------------
+# Parsing a raw dict
+# ---------------------------------------------------------------------------------------------
+
+
+class _Nodes:
+    """Node labels of the train: label -> (rotor index, index on the rotor)."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.where: dict = {}
+        self.rotor_names: list = []
+
+    def ref(self, v, path):
+        """Validate a reference to an existing node and return the label."""
+        _label(self.ctx, v, path)
+        if v not in self.where:
+            hint = ""
+            if isinstance(v, str) and v.strip().lstrip("+-").isdigit() and int(v) in self.where:
+                hint = f" (did you mean {int(v)} without quotes?)"
+            elif isinstance(v, int) and str(v) in self.where:
+                hint = f' (did you mean "{v}" in quotes?)'
+            raise self.ctx.error(
+                path, f"node {_show(v)} does not exist{hint}; nodes: {_labels_text(self.where)}"
+            )
+        return v
+
+    def rotor_of(self, label) -> int:
+        return self.where[label][0]
+
+
+def _parse_material(ctx, name, value, path) -> Material:
+    t = _Table(ctx, value, path, "material")
+    E = t.num("E", gt=0)
+    G = t.num("G", gt=0)
+    rho = t.num("density", gt=0)
+    nu = E / (2.0 * G) - 1.0
+    if not -1.0 < nu < 0.5:
+        raise ctx.error(
+            path, f"Poisson ratio E/(2G) - 1 = {nu:.4g} is outside (-1, 0.5): check E and G"
+        )
+    return Material(name=name, E=E, G=G, density=rho)
+
+
+def _parse_rotor_nodes(ctx, value, path, index, nodes: _Nodes):
+    """First pass: the rotor's name and node labels (so later references see every node)."""
+    t = _Table(ctx, value, path, "rotor")
+    name = t.str("name", nonempty=True)
+    if name in nodes.rotor_names:
+        first = nodes.rotor_names.index(name)
+        raise ctx.error(t.p("name"), f"rotor name {json.dumps(name)} is already used by rotors[{first}]")
+    nodes.rotor_names.append(name)
+
+    labels = t.array("nodes")
+    if not labels:
+        raise ctx.error(t.p("nodes"), "a rotor needs at least one node")
+    for i, lab in enumerate(labels):
+        _label(ctx, lab, t.p("nodes") + (i,))
+        if lab in nodes.where:
+            r, j = nodes.where[lab]
+            other = "this rotor" if r == index else f"rotor {json.dumps(nodes.rotor_names[r])}"
+            first = ("rotors", r, "nodes", j)
+            src = ctx.where(first)
+            at = _fmt_path(first) + ("" if src == ctx.where(t.p("nodes") + (i,)) else f" in {src}")
+            raise ctx.error(
+                t.p("nodes") + (i,),
+                f"node {_show(lab)} is already used by {other} at {at} (labels are unique over the whole train)",
+            )
+        nodes.where[lab] = (index, i)
+
+
+def _parse_rotor(ctx, value, path, index, nodes: _Nodes, materials: dict) -> Rotor:
+    """Second pass: positions, segments, disks (names and nodes already checked)."""
+    t = _Table(ctx, value, path, "rotor")
+    name = value["name"]
+    labels = value["nodes"]
+
+    positions_raw = t.array("positions")
+    if len(positions_raw) != len(labels):
+        raise ctx.error(
+            t.p("positions"),
+            f"has {len(positions_raw)} entries but nodes has {len(labels)} (one position per node)",
+        )
+    positions = []
+    for i, z in enumerate(positions_raw):
+        x = _number(ctx, z, t.p("positions") + (i,))
+        if positions and not x > positions[-1]:
+            raise ctx.error(
+                t.p("positions") + (i,),
+                f"positions must be strictly increasing ({x!r} after {positions[-1]!r})",
+            )
+        positions.append(x)
+
+    # Segments: each consecutive pair exactly once, in axial order.
+    pair_index = {(labels[i], labels[i + 1]): i for i in range(len(labels) - 1)}
+    by_pair: dict = {}
+    seg_list = t.array("segments", [])
+    for j, sv in enumerate(seg_list):
+        sp = t.p("segments") + (j,)
+        s = _Table(ctx, sv, sp, "segment")
+        ends = []
+        for key in ("start", "stop"):
+            lab = _label(ctx, s.raw(key), s.p(key))
+            if lab not in nodes.where or nodes.where[lab][0] != index:
+                raise ctx.error(
+                    s.p(key),
+                    f"node {_show(lab)} is not on rotor {json.dumps(name)} (its nodes: {_labels_text(labels)})",
+                )
+            ends.append(lab)
+        start, stop = ends
+        if (start, stop) not in pair_index:
+            if (stop, start) in pair_index:
+                reason = f"start {_show(start)} and stop {_show(stop)} are reversed (start must come first on the rotor)"
+            else:
+                reason = f"nodes {_show(start)} and {_show(stop)} are not consecutive on rotor {json.dumps(name)}"
+            raise ctx.error(sp, reason)
+        if (start, stop) in by_pair:
+            raise ctx.error(
+                sp, f"segment {_show(start)}-{_show(stop)} is already given by segments[{by_pair[(start, stop)][0]}]"
+            )
+        od = s.num("outer_diameter", gt=0)
+        idia = s.num("inner_diameter", 0.0, ge=0)
+        if not idia < od:
+            raise ctx.error(s.p("inner_diameter"), f"must be < outer_diameter {od!r} (got {idia!r})")
+        mat = s.str("material")
+        if mat not in materials:
+            defined = ", ".join(json.dumps(m) for m in materials) or "none"
+            raise ctx.error(s.p("material"), f"unknown material {json.dumps(mat)}; defined: {defined}")
+        seg = Segment(
+            start=start,
+            stop=stop,
+            outer_diameter=od,
+            inner_diameter=idia,
+            material=mat,
+            elements=s.int("elements", 1, ge=1),
+            shear=s.bool("shear", True),
+        )
+        by_pair[(start, stop)] = (j, seg)
+    for (a, b), i in pair_index.items():
+        if (a, b) not in by_pair:
+            raise ctx.error(t.p("segments"), f"no segment between nodes {_show(a)} and {_show(b)}")
+    segments = [by_pair[p][1] for p in sorted(by_pair, key=pair_index.__getitem__)]
+
+    disks = []
+    disk_at: dict = {}
+    for j, dv in enumerate(t.array("disks", [])):
+        dp = t.p("disks") + (j,)
+        d = _Table(ctx, dv, dp, "disk")
+        lab = _label(ctx, d.raw("node"), d.p("node"))
+        if lab not in nodes.where or nodes.where[lab][0] != index:
+            exists = "exists on another rotor" if lab in nodes.where else "does not exist"
+            raise ctx.error(
+                d.p("node"),
+                f"node {_show(lab)} {exists}; the disks of rotor {json.dumps(name)} must be on its nodes: {_labels_text(labels)}",
+            )
+        if lab in disk_at:
+            raise ctx.error(d.p("node"), f"node {_show(lab)} already has a disk (disks[{disk_at[lab]}])")
+        disk_at[lab] = j
+        disks.append(
+            Disk(
+                node=lab,
+                mass=d.num("mass", ge=0),
+                Jd=d.num("Jd", ge=0),
+                Jp=d.num("Jp", ge=0),
+                name=d.str("name", ""),
+            )
+        )
+    return Rotor(name=name, nodes=list(labels), positions=positions, segments=segments, disks=disks)
+
+
+def _parse_mesh(ctx, value, path, nodes: _Nodes, driven: dict) -> Mesh:
+    t = _Table(ctx, value, path, "mesh")
+    g1 = nodes.ref(t.raw("gear1"), t.p("gear1"))
+    g2 = nodes.ref(t.raw("gear2"), t.p("gear2"))
+    r1, r2 = nodes.rotor_of(g1), nodes.rotor_of(g2)
+    if r1 == r2:
+        raise ctx.error(
+            t.p("gear2"),
+            f"gear1 {_show(g1)} and gear2 {_show(g2)} are on the same rotor {json.dumps(nodes.rotor_names[r1])}; a mesh joins two rotors",
+        )
+    if g2 in driven:
+        raise ctx.error(
+            t.p("gear2"),
+            f"node {_show(g2)} is already the driven gear2 of meshes[{driven[g2]}] (its theta can be eliminated only once)",
+        )
+    driven[g2] = path[-1]
+    c1 = t.num("cone_angle1_deg", 0.0, ge=0, le=90)
+    c2 = t.num("cone_angle2_deg", 0.0, ge=0, le=90)
+    if (c1 == 0.0) != (c2 == 0.0):
+        raise ctx.error(
+            t.p("cone_angle2_deg" if c1 else "cone_angle1_deg"),
+            f"cone angles must both be 0 (parallel axes) or both > 0 (bevel) (got {c1!r} and {c2!r})",
+        )
+    stiffness = t.num("stiffness", None, gt=0)
+    if t.has("damping") and stiffness is None:
+        raise ctx.error(t.p("damping"), "only allowed together with stiffness (the rigid mesh has no damping)")
+    return Mesh(
+        gear1=g1,
+        gear2=g2,
+        pressure_angle=t.num("pressure_angle_deg", gt=0, lt=90) * DEG,
+        spiral_angle=t.num("spiral_angle_deg", 0.0, ge=0, lt=90) * DEG,
+        hand=t.choice("hand", ("left", "right"), "left"),
+        cone_angle1=c1 * DEG,
+        cone_angle2=c2 * DEG,
+        base_radius1=t.num("base_radius1", gt=0),
+        base_radius2=t.num("base_radius2", gt=0),
+        stiffness=stiffness,
+        damping=t.num("damping", 0.0, ge=0),
+        name=t.str("name", ""),
+    )
+
+
+def _bearing_params(t: _Table) -> dict:
+    load = t.num("load", None, gt=0)
+    return {
+        "diameter": t.num("diameter", gt=0),
+        "length": t.num("length", gt=0),
+        "clearance_ratio": t.num("clearance_ratio", gt=0, lt=1),
+        "viscosity": t.num("viscosity", gt=0),
+        "load": load,
+    }
+
+
+def _coefficients(t: _Table):
+    v = {k: t.num(k, 0.0) for k in LINEAR_COEFFICIENTS}
+    k = [[v["kxx"], v["kxy"]], [v["kyx"], v["kyy"]]]
+    c = [[v["cxx"], v["cxy"]], [v["cyx"], v["cyy"]]]
+    return k, c
+
+
+def _parse_support(ctx, value, path, nodes: _Nodes) -> Support:
+    if not isinstance(value, dict):
+        raise ctx.error(path, f"must be a table (got {_show(value)})")
+    if "kind" not in value:
+        raise ctx.error(tuple(path) + ("kind",), f"missing required key; one of: {', '.join(SUPPORT_KINDS)}")
+    kind = _choice(ctx, value["kind"], tuple(path) + ("kind",), SUPPORT_KINDS)
+    t = _Table(ctx, value, path, "support")
+    node = nodes.ref(t.raw("node"), t.p("node"))
+    if kind == "rigid":
+        dirs = t.array("directions")
+        if not dirs:
+            raise ctx.error(t.p("directions"), f"must list at least one of {', '.join(DIRECTIONS)}")
+        seen = set()
+        for i, d in enumerate(dirs):
+            _choice(ctx, d, t.p("directions") + (i,), DIRECTIONS)
+            if d in seen:
+                raise ctx.error(t.p("directions") + (i,), f"direction {json.dumps(d)} is listed twice")
+            seen.add(d)
+        params = {"directions": [d for d in DIRECTIONS if d in seen]}
+    elif kind == "linear":
+        if t.has("table"):
+            given = [k for k in LINEAR_COEFFICIENTS if t.has(k)]
+            if given:
+                raise ctx.error(
+                    t.p(given[0]), "constant coefficients and a speed table are exclusive: put the values in the table rows"
+                )
+            rows_raw = t.array("table")
+            if not rows_raw:
+                raise ctx.error(t.p("table"), "must have at least one row")
+            rows = []
+            for i, rv in enumerate(rows_raw):
+                r = _Table(ctx, rv, t.p("table") + (i,), "table_row")
+                speed = r.num("speed_rpm", ge=0) * RPM
+                if rows and not speed > rows[-1][0]:
+                    raise ctx.error(r.p("speed_rpm"), "table speeds must be strictly increasing")
+                k, c = _coefficients(r)
+                rows.append((speed, k, c))
+            params = {"k": None, "c": None, "table": rows}
+        else:
+            k, c = _coefficients(t)
+            params = {"k": k, "c": c, "table": None}
+    elif kind == "spring":
+        params = {
+            "direction": t.choice("direction", DIRECTIONS),
+            "k": t.num("k", ge=0),
+            "c": t.num("c", 0.0, ge=0),
+        }
+    elif kind == "journal":
+        params = _bearing_params(t)
+    else:  # tilting_pad
+        params = _bearing_params(t)
+        pads = t.int("pads", 5, ge=3)
+        arc_deg = t.num("pad_arc_deg", 60.0, gt=0)
+        if arc_deg * pads > 360.0:
+            raise ctx.error(
+                t.p("pad_arc_deg"),
+                f"{pads} pads of {arc_deg:g} deg do not fit in 360 deg (must be <= {360.0 / pads:g})",
+            )
+        params.update(
+            pads=pads,
+            pad_arc=arc_deg * DEG,
+            pivot_offset=t.num("pivot_offset", 0.5, gt=0, lt=1),
+            preload=t.num("preload", 0.0, ge=0, lt=1),
+            load_on_pad=t.bool("load_on_pad", False),
+        )
+    return Support(node=node, kind=kind, params=params, name=t.str("name", ""))
+
+
+def _check_support_conflicts(ctx, supports: list):
+    """No DOF fixed twice; nothing acting on a rigidly fixed DOF; one bearing per node."""
+    fixed: dict = {}  # (node, direction) -> support index
+    for i, s in enumerate(supports):
+        if s.kind == "rigid":
+            for d in s.params["directions"]:
+                if (s.node, d) in fixed:
+                    raise ctx.error(
+                        ("supports", i, "directions"),
+                        f"direction {d} of node {_show(s.node)} is already fixed by supports[{fixed[(s.node, d)]}]",
+                    )
+                fixed[(s.node, d)] = i
+    bearing_at: dict = {}
+    for i, s in enumerate(supports):
+        if s.kind == "rigid":
+            continue
+        acts = [s.params["direction"]] if s.kind == "spring" else ["x", "y"]
+        for d in acts:
+            if (s.node, d) in fixed:
+                raise ctx.error(
+                    ("supports", i),
+                    f"{s.kind} at node {_show(s.node)} acts on {d}, which supports[{fixed[(s.node, d)]}] fixes rigidly (it would have no effect)",
+                )
+        if s.kind in BEARING_KINDS:
+            if s.node in bearing_at:
+                raise ctx.error(
+                    ("supports", i), f"node {_show(s.node)} already has a bearing (supports[{bearing_at[s.node]}])"
+                )
+            bearing_at[s.node] = i
+    return fixed
+
+
+def _parse_excitations(ctx, value, nodes: _Nodes, rotors, fixed) -> dict:
+    t = _Table(ctx, value, ("excitations",), "excitations")
+    out = {}
+    if t.has("unbalance"):
+        u = _Table(ctx, t.raw("unbalance"), t.p("unbalance"), "unbalance")
+        node = nodes.ref(u.raw("node"), u.p("node"))
+        if u.has("eccentricity") and u.has("mass_eccentricity"):
+            raise ctx.error(u.p("mass_eccentricity"), "give either eccentricity or mass_eccentricity, not both")
+        if u.has("mass_eccentricity"):
+            me = u.num("mass_eccentricity", ge=0)
+        elif u.has("eccentricity"):
+            e = u.num("eccentricity", ge=0)
+            disk = next((d for r in rotors for d in r.disks if d.node == node), None)
+            if disk is None:
+                raise ctx.error(
+                    u.p("eccentricity"),
+                    f"node {_show(node)} has no disk: give mass_eccentricity [kg m] instead",
+                )
+            if disk.mass == 0.0:
+                raise ctx.error(
+                    u.p("eccentricity"),
+                    f"the disk at node {_show(node)} is massless: give mass_eccentricity [kg m] instead",
+                )
+            me = disk.mass * e
+        else:
+            raise ctx.error(u.p("eccentricity"), "missing: give eccentricity [m] (with the disk mass) or mass_eccentricity [kg m]")
+        if (node, "x") in fixed and (node, "y") in fixed:
+            raise ctx.error(u.p("node"), f"x and y of node {_show(node)} are fixed rigidly: the unbalance would have no effect")
+        out["unbalance"] = {"node": node, "mass_eccentricity": me, "phase": u.num("phase_deg", 0.0) * DEG}
+    if t.has("torque"):
+        q = _Table(ctx, t.raw("torque"), t.p("torque"), "torque")
+        node = nodes.ref(q.raw("node"), q.p("node"))
+        if (node, "theta") in fixed:
+            raise ctx.error(q.p("node"), f"theta of node {_show(node)} is fixed rigidly: the torque would have no effect")
+        out["torque"] = {
+            "node": node,
+            "amplitude": q.num("amplitude"),
+            "order": q.int("order", 1, ge=1),
+            "phase": q.num("phase_deg", 0.0) * DEG,
+        }
+    return out
+
+
+def _parse_analysis(ctx, value, nodes: _Nodes, supports) -> dict:
+    t = _Table(ctx, value, ("analysis",), "analysis")
+    speed = t.num("speed_rpm", None, gt=0)
+    rng = None
+    if t.has("speed_range_rpm"):
+        pr = t.array("speed_range_rpm")
+        if len(pr) != 2:
+            raise ctx.error(t.p("speed_range_rpm"), f"must be [low, high] (got {len(pr)} values)")
+        lo = _number(ctx, pr[0], t.p("speed_range_rpm") + (0,), ge=0)
+        hi = _number(ctx, pr[1], t.p("speed_range_rpm") + (1,), gt=0)
+        if not hi > lo:
+            raise ctx.error(t.p("speed_range_rpm"), f"high must be > low (got [{lo!r}, {hi!r}])")
+        rng = (lo * RPM, hi * RPM)
+    if t.has("outputs"):
+        outs = []
+        for i, v in enumerate(t.array("outputs")):
+            lab = nodes.ref(v, t.p("outputs") + (i,))
+            if lab in outs:
+                raise ctx.error(t.p("outputs") + (i,), f"node {_show(lab)} is listed twice")
+            outs.append(lab)
+    else:
+        outs = []
+        for s in supports:
+            if s.kind in BEARING_KINDS and s.node not in outs:
+                outs.append(s.node)
+    return {
+        "speed": None if speed is None else speed * RPM,
+        "speed_range": rng,
+        "critical_count": t.int("critical_count", DEFAULT_CRITICAL_COUNT, ge=1),
+        "outputs": outs,
+    }
+
+
+def _parse(raw, source, origins=None, path=None, files=()) -> Scenario:
+    ctx = _Ctx(source, origins)
+    top = _Table(ctx, raw, (), "scenario")
+    if top.has("extends"):
+        raise ctx.error(("extends",), "only allowed in a scenario file read by load_scenario")
+    default_name = Path(path).stem if path is not None else "scenario"
+    name = top.str("name", default_name, nonempty=True)
+    description = top.str("description", "")
+    gravity = top.num("gravity", 9.81, ge=0)
+
+    materials = {}
+    mats = top.raw("materials", {})
+    if not isinstance(mats, dict):
+        raise ctx.error(("materials",), f"must be a table of named materials (got {_show(mats)})")
+    for mname, mv in mats.items():
+        materials[mname] = _parse_material(ctx, mname, mv, ("materials", mname))
+
+    nodes = _Nodes(ctx)
+    rotor_list = top.array("rotors")
+    if not rotor_list:
+        raise ctx.error(("rotors",), "a train needs at least one rotor")
+    for i, rv in enumerate(rotor_list):
+        _parse_rotor_nodes(ctx, rv, ("rotors", i), i, nodes)
+    rotors = [
+        _parse_rotor(ctx, rv, ("rotors", i), i, nodes, materials) for i, rv in enumerate(rotor_list)
+    ]
+
+    driven: dict = {}
+    meshes = [
+        _parse_mesh(ctx, mv, ("meshes", i), nodes, driven) for i, mv in enumerate(top.array("meshes", []))
+    ]
+    supports = [
+        _parse_support(ctx, sv, ("supports", i), nodes) for i, sv in enumerate(top.array("supports", []))
+    ]
+    fixed = _check_support_conflicts(ctx, supports)
+    excitations = _parse_excitations(ctx, top.raw("excitations", {}), nodes, rotors, fixed)
+    analysis = _parse_analysis(ctx, top.raw("analysis", {}), nodes, supports)
+
+    train = Train(
+        name=name, rotors=rotors, meshes=meshes, supports=supports, materials=materials, gravity=gravity
+    )
+    return Scenario(
+        path=Path(path).resolve() if path is not None else None,
+        name=name,
+        description=description,
+        train=train,
+        excitations=excitations,
+        analysis=analysis,
+        raw=raw,
+        files=list(files),
+    )
+
+
+def parse_scenario(raw: dict, source: str = "<string>") -> Scenario:
+    """Validate a scenario given as an already-parsed TOML dict (no files, no ``extends``).
+
+    ``source`` names the input in error messages. The dict is not modified.
+    """
+    raw = copy.deepcopy(raw)
+    return _parse(raw, source)
+
+
+# ---------------------------------------------------------------------------------------------
+# Linear supports with a speed table
+# ---------------------------------------------------------------------------------------------
+
+
+def linear_coefficients(params: dict, speed: float):
+    """Stiffness and damping 2x2 lists of a ``linear`` support at ``speed`` [rad/s of its rotor].
+
+    Constant coefficients are returned as they are; a speed table is interpolated linearly,
+    and held constant beyond its first and last rows.
+    """
+    table = params.get("table")
+    if not table:
+        return params["k"], params["c"]
+    if speed <= table[0][0]:
+        return table[0][1], table[0][2]
+    for (s0, k0, c0), (s1, k1, c1) in zip(table, table[1:]):
+        if speed <= s1:
+            w = (speed - s0) / (s1 - s0)
+            mix = lambda a, b: [[a[i][j] + w * (b[i][j] - a[i][j]) for j in range(2)] for i in range(2)]  # noqa: E731
+            return mix(k0, k1), mix(c0, c1)
+    return table[-1][1], table[-1][2]
