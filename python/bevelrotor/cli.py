@@ -358,10 +358,11 @@ def build_parser():
 
 
 def _register_extra(sub):
-    """Subcommands that live in their own modules (export, simulate, crosscheck)."""
-    from bevelrotor import cli_export
+    """Subcommands that live in their own modules (export, simulate, crosscheck, study)."""
+    from bevelrotor import cli_export, cli_report
 
     cli_export.register(sub)
+    cli_report.register(sub)
 
 
 def main(argv=None) -> int:

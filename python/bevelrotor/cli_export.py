@@ -75,6 +75,7 @@ def cmd_simulate(args):
     speed = _speed(args.speed)
     tmp = None
     x0 = None
+    envelope = None  # eq. (16) amplitudes, known when the source is a scenario
     if src.suffix.lower() == ".fmu":
         if not src.exists():
             raise BevelRotorError(f"{src}: file not found")
@@ -103,6 +104,10 @@ def cmd_simulate(args):
         u_name = lm.inputs[0].name
         if not args.from_rest:
             x0 = dict(zip(lm.state_names, steady_state_x0(lm, u_name, M0, omega)))
+        from bevelrotor.harness.crosscheck import frequency_domain
+
+        yc, _, M0_sc = frequency_domain(sc, model, lm, speed)
+        envelope = {p.name: float(abs(v)) * M0 / M0_sc for p, v in zip(lm.outputs, yc)}
         tmp = tempfile.TemporaryDirectory()
         fmu_path = build_fmu(lm, Path(tmp.name) / f"{lm.name}.fmu")
     try:
@@ -121,12 +126,14 @@ def cmd_simulate(args):
         _refuse_overwrite(out, args.force, "--csv")
         data = np.column_stack([run.t] + [run.outputs[n] for n in names])
         np.savetxt(out, data, delimiter=",", header=",".join(["time_s"] + names), comments="")
+    periods = int(args.duration * omega / (2 * np.pi))
+    amps = steady.amplitudes(run, omega, min(4, periods)) if periods >= 1 else {}
     if args.plot:
         from bevelrotor import plots
 
-        plots.time_response_figure(run, args.plot, omega=omega)
-    periods = int(args.duration * omega / (2 * np.pi))
-    amps = steady.amplitudes(run, omega, min(4, periods)) if periods >= 1 else {}
+        # envelope: eq. (16) for a scenario; for a bare FMU only this run's own fitted amplitudes
+        plots.time_response_figure({"t": run.t, "outputs": run.outputs}, envelope or amps, args.plot,
+                                   title=f"{run.master}: torque {M0:g} N m at {omega:.4g} rad/s")
     res = {"master": run.master, "steps": len(run.t) - 1, "excitation": {"input": u_name, "amplitude_Nm": M0,
            "omega_rad_s": omega}, "start": "rest" if x0 is None else "periodic orbit", "amplitudes": amps}
     if args.json:
@@ -192,6 +199,7 @@ def register(sub):
     sp.add_argument("--set", action="append", metavar="KEY=VALUE")
     sp.add_argument("--force", action="store_true")
     sp.add_argument("--json", action="store_true")
+    sp.add_argument("--quiet", action="store_true", help="accepted for symmetry; simulate draws no progress bar")
     sp.set_defaults(func=cmd_simulate)
 
     sp = sub.add_parser("crosscheck", help="time vs frequency domain on every output (FMU, libcosim, rumoca)")

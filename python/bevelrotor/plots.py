@@ -589,7 +589,8 @@ def time_response_figure(time_series, envelope, path=None, *, outputs=None, titl
 def study_figure(points, param_names, columns, path=None, *, title=None, ylabel=None, log=False,
                  formats=None) -> FigureResult:
     """A study's results: one line per column against the first parameter (one panel per value of
-    the second parameter, if any); or, for a single column over a two-parameter grid, a heat map.
+    the second parameter, if any); or, for a single column over a two-parameter grid, a heat map
+    (rows: first parameter, columns: second; ``data["grid"]``).
 
     ``points``: list of dicts (parameter names and column names -> values).
     """
@@ -598,34 +599,41 @@ def study_figure(points, param_names, columns, path=None, *, title=None, ylabel=
     x_vals = sorted({p[p1] for p in points}, key=_sort_key)
     data = {"parameters": list(param_names), "columns": list(columns), "points": points}
     if len(param_names) >= 2 and len(columns) == 1:
+        # rows: the first parameter (as the study table lists it), columns: the second
         p2 = param_names[1]
-        y_vals = sorted({p[p2] for p in points}, key=_sort_key)
-        grid = np.full((len(y_vals), len(x_vals)), np.nan)
+        c_vals = sorted({p[p2] for p in points}, key=_sort_key)
+        grid = np.full((len(x_vals), len(c_vals)), np.nan)
         for p in points:
             v = p.get(columns[0])
             if v is not None:
-                grid[y_vals.index(p[p2]), x_vals.index(p[p1])] = float(v)
+                grid[x_vals.index(p[p1]), c_vals.index(p[p2])] = float(v)
         ax = fig.add_subplot()
         im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
         fig.colorbar(im, ax=ax).set_label(ylabel or columns[0])
-        ax.set_xticks(range(len(x_vals)), [_label(v) for v in x_vals])
-        ax.set_yticks(range(len(y_vals)), [_label(v) for v in y_vals])
-        ax.set_xlabel(p1)
-        ax.set_ylabel(p2)
+        ax.set_xticks(range(len(c_vals)), [_label(v) for v in c_vals])
+        ax.set_yticks(range(len(x_vals)), [_label(v) for v in x_vals])
+        ax.set_xlabel(p2)
+        ax.set_ylabel(p1)
+        lo, hi = np.nanmin(grid), np.nanmax(grid)
         for i in range(grid.shape[0]):
             for j in range(grid.shape[1]):
-                ax.text(j, i, "-" if np.isnan(grid[i, j]) else f"{grid[i, j]:.4g}", ha="center", va="center",
-                        color="white", fontsize=9)
+                v = grid[i, j]
+                bright = not np.isnan(v) and hi > lo and (v - lo) / (hi - lo) > 0.6
+                ax.text(j, i, "-" if np.isnan(v) else f"{v:.4g}", ha="center", va="center",
+                        color="black" if bright else "white", fontsize=10)
         data["grid"] = grid
     else:
         groups = [None] if len(param_names) < 2 else sorted({p[param_names[1]] for p in points}, key=_sort_key)
         axes = fig.subplots(1, len(groups), squeeze=False, sharey=True)[0]
         numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in x_vals)
+        pos = [abs(float(v)) for v in x_vals if numeric and v != 0]
+        if pos and (max(pos) / min(pos) > 30 or (len(pos) < len(x_vals) and len(pos) > 1 and max(pos) / min(pos) > 5)):
+            numeric = False  # values over decades (0, 1e5, 1e6, 1e7): evenly spaced, labelled
         for gi, g in enumerate(groups):
             ax = axes[gi]
             sel = [p for p in points if g is None or p[param_names[1]] == g]
             sel.sort(key=lambda p: _sort_key(p[p1]))
-            xs = [p[p1] for p in sel] if numeric else list(range(len(sel)))
+            xs = [p[p1] for p in sel] if numeric else [x_vals.index(p[p1]) for p in sel]
             for ci, c in enumerate(columns):
                 ys = [np.nan if p.get(c) is None else float(p[c]) for p in sel]
                 ax.plot(xs, ys, marker="o", ms=4, lw=1.3, color=CASE_COLORS[ci % len(CASE_COLORS)],

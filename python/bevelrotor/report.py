@@ -286,7 +286,6 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     from bevelrotor.analysis.modal import modes
     from bevelrotor.analysis.stability import stability_curve
     from bevelrotor.export.statespace import from_scenario, to_control
-    from bevelrotor.study import share_bearing_caches
 
     t_start = time.perf_counter()
     out = Path(out)
@@ -297,12 +296,10 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
         tables = paper.all_tables(root)
         steps.mark("paper tables")
     figs = {}
-    registry: dict = {}
 
     # -------------------------------------------------------------- model summary
     sc_r, m_r = _load(root, "paper.toml")
     sc_o, m_o = _load(root, "paper_oilfilm.toml")
-    share_bearing_caches([m_o], registry)
     op = OPERATING_RPM * RPM
     th0 = tables["table3"].get("beta0")
     summ = {"rigid": m_r.summary(), "oilfilm": m_o.summary()}
@@ -371,7 +368,6 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     # -------------------------------------------------------------- response sweeps (Figures 6, 7)
     speeds = np.unique(np.r_[np.linspace(100.0, 6000.0, sweep_points), OPERATING_RPM]) * RPM
     case_models = {lab: RotorTrain(paper.with_boundary(sc_o.train, ka, kt)) for lab, ka, kt in RESPONSE_CASES}
-    share_bearing_caches(case_models.values(), registry)
     nodes = sc_o.analysis["outputs"]
     sweeps = {}
     for kind in ("unbalance", "torque"):
@@ -403,7 +399,6 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     curves, ths = {}, {}
     for b in paper.BETAS:
         scb, mb = _load(root, "paper_oilfilm.toml", b)
-        share_bearing_caches([mb], registry)
         curves[f"β = {b}°"] = stability_curve(mb, speeds)
         ths[f"β = {b}°"] = tables["table3"].get(f"beta{b}")
         steps.tick()
@@ -544,9 +539,13 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
                "together to the largest (translations in m and torsion in rad on one scale); each direction's "
                "complex components shown as signed magnitudes (sign: in or out of phase with that direction's "
                "largest). Panel titles: speed, whirl, kinetic-energy shares.", figs["mode_shapes"].files)
-    _paper_table(doc, "table11", tables["table11"],
-                 note=f"A threshold equal to the bottom of the searched range ({lo_rng[0] / RPM:.0f} rpm) means the "
-                 "system is unstable already there.")
+    low = [v for r in tables["table11"]["values"] for v in r if v is not None and v <= lo_rng[0] / RPM * (1 + 1e-9)]
+    nones = any(v is None for r in tables["table11"]["values"] for v in r)
+    note11 = " ".join(t for t in (
+        f"{len(low)} value(s) at the bottom of the searched range ({lo_rng[0] / RPM:.0f} rpm): the system is unstable "
+        "already there." if low else "",
+        f"'-': stable up to {lo_rng[1] / RPM:.0f} rpm." if nones else "") if t) or None
+    _paper_table(doc, "table11", tables["table11"], note=note11)
     doc.figure("threshold_map", "Figure 4. Table 11 as a map", "Stability threshold speed over k_t (rows) and "
                "k_a (columns), oil-film bearings, β = 0.", figs["threshold_map"].files)
     cases = "; ".join(lab for lab, _, _ in RESPONSE_CASES)

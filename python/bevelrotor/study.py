@@ -296,39 +296,14 @@ def load_study(path, overrides=()) -> Study:
 
 
 # ------------------------------------------------------------------ shared bearing coefficients
-def share_bearing_caches(models, registry: dict | None = None) -> dict:
-    """Let oil-film bearings with identical data (kind, node, parameters, static load) in several
-    models share one coefficient cache, so a grid over non-bearing parameters (spiral angle,
-    boundary springs) evaluates each bearing's coefficients once per speed, not once per model.
-
-    The coefficients are a function of exactly those data and the speed (the cache key), so the
-    results are unchanged; ``tests/test_study.py`` checks a study against single runs.
-    Returns the registry (pass it again to share with later models).
-    """
-    from bevelrotor.elements.supports import OilFilmBearing
-
-    registry = {} if registry is None else registry
-    for m in models:
-        for s in m.supports:
-            if not isinstance(s, OilFilmBearing) or not hasattr(s, "_cache"):
-                continue
-            try:
-                key = (s.kind, repr(s.node), repr(sorted(s.p.items())), float(s.load))
-            except Exception:  # noqa: BLE001 - no sharing rather than a wrong share
-                continue
-            s._cache = registry.setdefault(key, s._cache)
-    return registry
-
-
 # ------------------------------------------------------------------ running
-def run_point(analysis: Analysis, overrides, registry=None) -> dict:
+def run_point(analysis: Analysis, overrides) -> dict:
     """Run one analysis on one point; returns {column: value} (None where there is no value)."""
     from bevelrotor.scenario import load_scenario
     from bevelrotor.system import RotorTrain
 
     sc = load_scenario(analysis.scenario, overrides)
     model = RotorTrain(sc.train)
-    share_bearing_caches([model], registry)
     o, n = analysis.options, analysis.name
     out = {}
     if analysis.kind == "critical":
@@ -403,15 +378,30 @@ class StudyResult:
 
         return csv_table(self.headers, self.rows())
 
+    def blocks(self):
+        """(analysis, headers, rows) per analysis: the parameters and that analysis' columns."""
+        pn = [p.name for p in self.study.parameters]
+        for a in self.study.analyses:
+            cols = [c for c in a.columns(self.outputs.get(a.name, [])) if c in self.columns]
+            yield a, pn + cols, [[pt.get(h) for h in pn + cols] for pt in self.points]
+
     def markdown(self) -> str:
+        """One Markdown table per analysis (the CSV has every column in one table)."""
         from bevelrotor.tables import markdown_table
 
-        return markdown_table(self.headers, self.rows())
+        out = []
+        for a, h, rows in self.blocks():
+            out.append(f"## {a.name} ({a.kind}, {a.scenario.name}: `bevelrotor {' '.join(a.command())}`)\n\n"
+                       f"{markdown_table(h, rows)}\n")
+        return "\n".join(out)
 
     def text(self) -> str:
         from bevelrotor.tables import text_table
 
-        return text_table(self.headers, self.rows(), f"study {self.study.name}: {self.study.description}")
+        out = [f"study {self.study.name}: {self.study.description}"]
+        for a, h, rows in self.blocks():
+            out.append(text_table(h, rows, f"\n{a.name}: {a.kind} on {a.scenario.name}"))
+        return "\n".join(out)
 
     def write(self, out_dir, figures: bool = True) -> list:
         """Write ``<name>.csv``, ``<name>.md``, ``<name>.json`` and the figures into ``out_dir``."""
@@ -473,8 +463,8 @@ def _jsonable(o):
 
 
 def run_study(study: Study, progress=None) -> StudyResult:
-    """Every analysis on every point; bearing coefficients are shared between points."""
-    registry: dict = {}
+    """Every analysis on every point (bearing coefficients are cached process-wide, so points
+    that share bearing data evaluate them once per speed)."""
     points = []
     outputs = {}
     total = len(study.points) * len(study.analyses)
@@ -485,7 +475,7 @@ def run_study(study: Study, progress=None) -> StudyResult:
         row["set"] = {}
         for a in study.analyses:
             ov = study.overrides(a, pt)
-            vals, sc = run_point(a, ov, registry)
+            vals, sc = run_point(a, ov)
             outputs.setdefault(a.name, list(sc.analysis.get("outputs") or []))
             for c in a.columns(outputs[a.name]):
                 if c not in columns:

@@ -13,9 +13,18 @@ the same magnitude rule is an approximation (its pad layout is not symmetric und
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 
 from bevelrotor import BevelRotorError
+
+# Oil-film coefficients are a function of the bearing data, the static load and the speed only,
+# and expensive (a tilting-pad equilibrium is a nonlinear solve). One process-wide cache serves
+# every model built from the same bearing data: grids over spiral angle or boundary springs
+# evaluate each bearing once per speed, not once per model.
+_COEFFICIENTS: OrderedDict = OrderedDict()
+_COEFFICIENTS_MAX = 50000
 from bevelrotor.spec import DIRECTIONS, Support
 
 
@@ -151,7 +160,7 @@ class OilFilmBearing(_Base):
                      if k in self.p}
             self.bearing = TiltingPadBearing(
                 self.p["diameter"], self.p["length"], self.p["clearance_ratio"], self.p["viscosity"], **extra)
-        self._cache: dict = {}
+        self._data_key = (spec.kind, tuple(sorted((k, repr(v)) for k, v in self.p.items() if k != "load")))
 
     @property
     def load(self) -> float:
@@ -162,16 +171,20 @@ class OilFilmBearing(_Base):
 
     def coefficients(self, rotor_speeds, whirl=None):
         w = self.own_speed(rotor_speeds)
-        key = (w, whirl)
-        if key not in self._cache:
-            if self.kind == "journal":
-                self._cache[key] = self.bearing.coefficients(self.load, w)
-            else:
-                ratio = None if whirl is None else whirl
-                self._cache[key] = self.bearing.coefficients(self.load, w, whirl_frequency=ratio)
-            if len(self._cache) > 4096:
-                self._cache.clear()
-        return self._cache[key]
+        load = self.load
+        key = (self._data_key, load, w, whirl)
+        hit = _COEFFICIENTS.get(key)
+        if hit is not None:
+            _COEFFICIENTS.move_to_end(key)
+            return hit
+        if self.kind == "journal":
+            val = self.bearing.coefficients(load, w)
+        else:
+            val = self.bearing.coefficients(load, w, whirl_frequency=whirl)
+        _COEFFICIENTS[key] = val
+        if len(_COEFFICIENTS) > _COEFFICIENTS_MAX:
+            _COEFFICIENTS.popitem(last=False)
+        return val
 
     def add_speed_dependent(self, K, C, rotor_speeds, whirl=None):
         k, c = self.coefficients(rotor_speeds, whirl)
