@@ -7,9 +7,15 @@ import io
 import math
 
 
+class OneDecimal(float):
+    """A float shown with one decimal (thresholds: they are root-found to 0.1 rpm)."""
+
+
 def fmt(v, digits: int = 4) -> str:
     if v is None:
         return "-"
+    if isinstance(v, OneDecimal):
+        return f"{float(v):.1f}"
     if isinstance(v, str):
         return v
     if isinstance(v, bool):
@@ -65,6 +71,16 @@ TITLES = {
     "table11": "Table 11. Stability threshold speed over k_t (rows, N m/rad) x k_a (columns, N/m) (rpm)",
 }
 
+def _one(v):
+    return None if v is None else OneDecimal(v)
+
+
+def _stiffness(v) -> str:
+    """Boundary stiffness label as the paper writes it: 0, 1e5, 1e6, ..."""
+    v = float(v)
+    return "0" if v == 0 else f"{v:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
 _ORDINALS = ["1st", "2nd", "3rd", "4th", "5th", "6th", "7th", "11th"]
 
 
@@ -73,13 +89,13 @@ def paper_table_rows(key: str, data):
     if key == "table2":
         return ["beta (deg)"] + _ORDINALS, [[k[4:]] + v for k, v in data.items()]
     if key == "table3":
-        return ["beta (deg)", "threshold (rpm)"], [[k[4:], v] for k, v in data.items()]
+        return ["beta (deg)", "threshold (rpm)"], [[k[4:], _one(v)] for k, v in data.items()]
     if key in ("table4", "table5", "table6", "table7", "table8", "table9"):
         return ["beta (deg)", "bearing 1", "bearing 2", "bearing 3", "bearing 4"], \
             [[k[4:]] + v for k, v in data.items()]
     if key == "table10":
         return ["case"] + [f"{i + 1}" for i in range(9)], [[k] + v for k, v in data.items()]
     if key == "table11":
-        return ["k_t \\ k_a"] + [fmt(float(c)) for c in data["cols_ka"]], \
-            [[fmt(float(kt))] + row for kt, row in zip(data["rows_kt"], data["values"])]
+        return ["k_t \\ k_a"] + [_stiffness(c) for c in data["cols_ka"]], \
+            [[_stiffness(kt)] + [_one(v) for v in row] for kt, row in zip(data["rows_kt"], data["values"])]
     raise KeyError(key)
