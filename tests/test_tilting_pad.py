@@ -288,3 +288,282 @@ def test_bad_input_names_parameter(kw, name):
         TiltingPadBearing(D, L, PSI, 0.0)
     with pytest.raises(BevelRotorError, match="whirl_frequency"):
         make().coefficients(W, OMEGA, whirl_frequency=float("nan"))
+
+
+# --------------------------------------------------------------------------- fast path vs reference
+class ReferenceTiltingPad:
+    """The original equilibrium algorithm, kept as an independent reference for the fast path.
+
+    One pad at a time through the scalar film integration (``TiltingPadBearing._pad_film``,
+    composite Gauss-Legendre per pad); each pad tilt by ``brentq`` on the pivot moment (with
+    the grid / bounded-maximum search of the fold for offset pivots); Newton on ``(x, y)``
+    alone with the pads re-equilibrated at every iterate, from a log-bisection along the load
+    line.  Nothing of the vectorised solver (kernel, joint Newton, starts, fold threshold) is
+    used.  Slow: ~0.1-0.7 s per equilibrium.
+    """
+
+    def __init__(self, bearing):
+        self.b = bearing
+
+    def tilt(self, k, x, y, speed):
+        from scipy.optimize import brentq, minimize_scalar
+
+        b = self.b
+        tp = b.pivot_angles[k]
+        ct, st = math.cos(tp), math.sin(tp)
+        cp = b.pad_clearance
+        r_eff = x * ct + y * st + b.preload * cp
+        s_j = -x * st + y * ct
+        if r_eff >= cp:
+            raise BevelRotorError("reference: journal touches a pad")
+        approaching = r_eff > 1e-12 * cp
+        if r_eff <= -cp or (not approaching and b.pivot_offset <= 0.5):
+            return math.nan
+        phi_t = (1.0 - b.pivot_offset) * b.pad_arc
+        if math.acos(r_eff / cp) <= phi_t:
+            u_max = math.sqrt(cp * cp - r_eff * r_eff)
+        else:
+            u_max = (cp - r_eff * math.cos(phi_t)) / math.sin(phi_t)
+
+        def moment(u):
+            return b._pad_film(k, x, y, (u - s_j) / b.radius, speed)[1]
+
+        hi = u_max * (1.0 - 1e-9)
+        lo = 0.0
+        if not approaching:
+            grid = np.linspace(0.0, hi, 41)[1:-1]
+            values = np.array([moment(u) for u in grid])
+            j = int(np.argmax(values))
+            if values[j] <= 0.0:
+                res = minimize_scalar(lambda u: -moment(u),
+                                      bounds=(grid[max(j - 1, 0)], grid[min(j + 1, grid.size - 1)]),
+                                      method="bounded", options={"xatol": 1e-12 * cp})
+                if -res.fun <= 0.0:
+                    return math.nan
+                lo = res.x
+            else:
+                lo = grid[j]
+        if not (moment(lo) > 0.0 > moment(hi)):
+            raise BevelRotorError("reference: no tilt equilibrium")
+        u = brentq(moment, lo, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
+        return (u - s_j) / b.radius
+
+    def statics(self, x, y, speed):
+        b = self.b
+        tilts = np.array([self.tilt(k, x, y, speed) for k in range(b.pads)])
+        forces = np.zeros((b.pads, 2))
+        for k in np.flatnonzero(np.isfinite(tilts)):
+            forces[k] = b._pad_film(k, x, y, tilts[k], speed)[0]
+        return tilts, forces
+
+    def reduced(self, x, y, tilts, speed, omega_w):
+        K = np.zeros((2, 2))
+        C = np.zeros((2, 2))
+        for k in np.flatnonzero(np.isfinite(tilts)):
+            _, _, k3, c3 = self.b._pad_film(k, x, y, tilts[k], speed, derivatives=True)
+            if omega_w == 0.0:
+                kqd, kdq, kdd = k3[:2, 2], k3[2, :2], k3[2, 2]
+                cqd, cdq, cdd = c3[:2, 2], c3[2, :2], c3[2, 2]
+                K += k3[:2, :2] - np.outer(kqd, kdq) / kdd
+                C += (c3[:2, :2] - (np.outer(cqd, kdq) + np.outer(kqd, cdq)) / kdd
+                      + np.outer(kqd, kdq) * cdd / kdd**2)
+            else:
+                z = k3 + 1j * omega_w * c3
+                zr = z[:2, :2] - np.outer(z[:2, 2], z[2, :2]) / z[2, 2]
+                K += zr.real
+                C += zr.imag / omega_w
+        return K, C
+
+    def load_line_guess(self, w, speed):
+        cb = self.b.bearing_clearance
+        sgn = math.copysign(1.0, w)
+        lo, hi = math.log(1e-12), math.log(2.0)
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            try:
+                fy = self.statics(0.0, -sgn * math.exp(mid) * cb, speed)[1].sum(axis=0)[1]
+                too_far = sgn * fy > abs(w)
+            except BevelRotorError:
+                too_far = True
+            lo, hi = (lo, mid) if too_far else (mid, hi)
+            if hi - lo < math.log(2.0):
+                break
+        return np.array([0.0, -sgn * math.exp(lo) * cb])
+
+    def equilibrium(self, w, speed, max_iter=60):
+        target = np.array([0.0, w])
+        q = self.load_line_guess(w, speed) if w != 0.0 else np.zeros(2)
+
+        def evaluate(pos):
+            tilts, forces = self.statics(pos[0], pos[1], speed)
+            size = abs(w) + np.linalg.norm(forces, axis=1).sum()
+            return tilts, forces.sum(axis=0) - target, size
+
+        tilts, res, size = evaluate(q)
+        for it in range(max_iter + 1):
+            if np.linalg.norm(res) <= 1e-12 * size:
+                break
+            assert it < max_iter, "reference: no convergence"
+            K, _ = self.reduced(q[0], q[1], tilts, speed, 0.0)
+            dq = np.linalg.lstsq(K, res, rcond=None)[0]
+            lam = 1.0
+            while True:
+                trial = q + lam * dq
+                try:
+                    t_new, r_new, s_new = evaluate(trial)
+                    if np.linalg.norm(r_new) < (1.0 - 1e-4 * lam) * np.linalg.norm(res):
+                        break
+                except BevelRotorError:
+                    pass
+                lam *= 0.5
+                assert lam >= 1e-12, "reference: no convergence"
+            q, tilts, res, size = trial, t_new, r_new, s_new
+        e = math.hypot(q[0], q[1])
+        down = -1.0 if w >= 0 else 1.0
+        att = math.atan2(q[0] * -down, q[1] * down) if e > 0 else 0.0
+        return dict(x=q[0], y=q[1], tilts=tilts, eps=e / self.b.bearing_clearance, att=att)
+
+    def solution(self, w, speed):
+        """Equilibrium and the coefficients for whirl None, 0 and 2 speed."""
+        eq = self.equilibrium(w, speed)
+        coeffs = {}
+        for wf in (None, 0.0, 2.0 * speed):
+            omega_w = speed if wf is None else wf
+            coeffs[wf] = self.reduced(eq["x"], eq["y"], eq["tilts"], speed, omega_w)
+        return eq, coeffs
+
+
+# (load [N], speed [rad/s]) over the paper's range; all converge in the reference.
+REF_CASES = [(500.0, 5000.0), (2900.0, 300.0), (4100.0, 30.0), (20000.0, 1000.0)]
+REF_CONFIGS = [dict(load_on_pad=lop, preload=m, pivot_offset=a)
+               for lop in (False, True) for m in (0.0, 0.3) for a in (0.5, 0.6)]
+REF_GRID = [(cfg, case) for i, cfg in enumerate(REF_CONFIGS)
+            for case in (REF_CASES if i == 0 else REF_CASES[i % 2::2])]
+_REF_CACHE = {}
+
+
+def reference_solution(cfg, load, speed):
+    key = (tuple(sorted(cfg.items())), load, speed)
+    if key not in _REF_CACHE:
+        _REF_CACHE[key] = ReferenceTiltingPad(make(**cfg)).solution(load, speed)
+    return _REF_CACHE[key]
+
+
+def assert_matches_reference(b, cfg, load, speed, rtol=1e-9):
+    ref_eq, ref_c = reference_solution(cfg, load, speed)
+    eq = b.equilibrium(load, speed)
+    np.testing.assert_array_equal(eq.loaded, np.isfinite(ref_eq["tilts"]))
+    assert eq.eccentricity_ratio == pytest.approx(ref_eq["eps"], rel=rtol)
+    assert abs(eq.attitude_angle - ref_eq["att"]) <= rtol * max(1.0, abs(ref_eq["att"]))
+    e_ref = math.hypot(ref_eq["x"], ref_eq["y"])
+    assert math.hypot(eq.x - ref_eq["x"], eq.y - ref_eq["y"]) <= rtol * e_ref
+    loaded = eq.loaded
+    np.testing.assert_allclose(eq.tilts[loaded], ref_eq["tilts"][loaded], rtol=1e-7,
+                               atol=rtol * np.abs(ref_eq["tilts"][loaded]).max())
+    for wf, (K_ref, C_ref) in ref_c.items():
+        K, C = b.coefficients(load, speed, whirl_frequency=wf)
+        # Relative to the largest entry: cross terms vanish to round-off in symmetric cases.
+        np.testing.assert_allclose(K, K_ref, rtol=rtol, atol=rtol * np.abs(K_ref).max())
+        np.testing.assert_allclose(C, C_ref, rtol=rtol, atol=rtol * np.abs(C_ref).max())
+
+
+@pytest.mark.parametrize("cfg, case", REF_GRID, ids=lambda v: repr(v))
+def test_fast_path_matches_reference_algorithm_cold(cfg, case):
+    # A new bearing: no stored starts, the cold start and (offset pivot) the fold threshold.
+    assert_matches_reference(make(**cfg), cfg, *case)
+
+
+@pytest.mark.parametrize("cfg, case", REF_GRID[::2], ids=lambda v: repr(v))
+def test_fast_path_matches_reference_algorithm_after_a_sweep(cfg, case):
+    # Starts predicted from earlier solutions (a speed sweep towards the case, and another
+    # load): only starting guesses, the answer is the same.
+    load, speed = case
+    b = make(**cfg)
+    history = [(1.7 * load, speed)] + [(load, s) for s in np.geomspace(0.6, 0.97, 6) * speed]
+    for lw, s in history:
+        try:
+            b.coefficients(lw, s)
+        except BevelRotorError:
+            # Offset pivot: where side pads snap onto their loaded branch (the fold) the film
+            # force jumps, and a band of speeds has no static equilibrium (the reference
+            # fails there too).
+            assert cfg["pivot_offset"] > 0.5
+    assert_matches_reference(b, cfg, load, speed)
+
+
+def test_solution_independent_of_call_history():
+    b_up, b_down = make(), make()
+    speeds = np.linspace(30.0, 3000.0, 25)
+    up = {s: b_up.coefficients(W, s) for s in speeds}
+    down = {s: b_down.coefficients(W, s) for s in speeds[::-1]}
+    for s in speeds[::6]:
+        fresh = make().coefficients(W, s)
+        for K, C in (up[s], down[s]):
+            np.testing.assert_allclose(K, fresh[0], rtol=1e-10, atol=1e-10 * np.abs(fresh[0]).max())
+            np.testing.assert_allclose(C, fresh[1], rtol=1e-10, atol=1e-10 * np.abs(fresh[1]).max())
+
+
+@pytest.mark.parametrize("kw", [dict(), dict(preload=0.2, pivot_offset=0.6, load_on_pad=True),
+                                dict(pads=2, pad_arc=math.pi), dict(pads=3, pad_arc=2.0,
+                                                                    pivot_offset=0.3)])
+@pytest.mark.parametrize("arcs", [None, 2])
+def test_vectorised_films_match_scalar_pad_film(kw, arcs):
+    b = make(**kw)
+    if arcs is not None:
+        b._n_arcs = arcs  # the general arc selection (needed only for pad arcs > pi)
+    rng = np.random.default_rng(7)
+    cp, r = b.pad_clearance, b.radius
+    rows = []
+    for _ in range(60):
+        k = int(rng.integers(b.pads))
+        x, y = rng.uniform(-0.6, 0.6, 2) * cp
+        tilt = rng.uniform(-0.3, 0.3) * cp / r
+        vx, vy, rate = rng.normal(size=3) * cp * OMEGA * rng.integers(2)
+        rows.append((k, x, y, tilt, vx, vy, rate))
+    idx = np.array([row[0] for row in rows])
+    x, y, tilt, vx, vy, rate = (np.array(c) for c in list(zip(*rows))[1:])
+    xe, ye = b._effective(idx, x, y, tilt)
+    vxe = vx - r * rate * b._st[idx]
+    vye = vy + r * rate * b._ct[idx]
+    batch = b._films(idx, xe, ye, OMEGA, vxe, vye, derivatives=2)  # many pads: array path
+    for i, row in enumerate(rows):
+        one = b._films(idx[i:i + 1], xe[i:i + 1], ye[i:i + 1], OMEGA, vxe[i:i + 1], vye[i:i + 1],
+                       derivatives=2)  # few pads: scalar arc selection
+        f, m, k3, c3 = b._pad_film(row[0], *row[1:4], OMEGA, *row[4:], derivatives=True)
+        scale = max(np.abs(f).max(), 1e-300)
+        for F, M, K3, C3 in (tuple(v[i] for v in batch), tuple(v[0] for v in one)):
+            np.testing.assert_allclose(F, f, rtol=1e-12, atol=1e-13 * scale)
+            assert abs(M - m) <= 1e-13 * scale * r
+            np.testing.assert_allclose(K3, k3, rtol=1e-11, atol=1e-13 * np.abs(k3).max())
+            np.testing.assert_allclose(C3, c3, rtol=1e-11, atol=1e-13 * np.abs(c3).max())
+
+
+@pytest.mark.parametrize("kw", [dict(pivot_offset=0.6), dict(pivot_offset=0.55, pads=4),
+                                dict(pivot_offset=0.7, pad_arc=1.2, pads=3)])
+def test_fold_threshold_agrees_with_bracketing_search(kw):
+    # Offset pivot: a retreating pad is loaded above the fold approach and unloaded below it,
+    # as decided by the reference's grid / bounded-maximum search.
+    b = make(**kw)
+    fold = b._fold_approach()
+    assert -1.0 < fold < 0.0
+    ref = ReferenceTiltingPad(b)
+    k = 1
+    e_p = np.array([math.cos(b.pivot_angles[k]), math.sin(b.pivot_angles[k])])
+    for d, loaded in ((-1e-5, False), (1e-5, True)):
+        x, y = (fold + d - b.preload) * b.pad_clearance * e_p
+        assert np.isfinite(ref.tilt(k, x, y, OMEGA)) == loaded
+        assert np.isfinite(b.equilibrate_pads(x, y, OMEGA)[k]) == loaded
+
+
+def test_pad_tilts_equal_reference_brentq_roots():
+    b = make(preload=0.3, pivot_offset=0.6)
+    ref = ReferenceTiltingPad(b)
+    cp = b.pad_clearance
+    for x, y in ((0.0, -0.4 * cp), (0.2 * cp, -0.1 * cp), (-0.5 * cp, 0.3 * cp), (0.0, 0.0)):
+        fast = b.equilibrate_pads(x, y, OMEGA)
+        slow = np.array([ref.tilt(k, x, y, OMEGA) for k in range(b.pads)])
+        np.testing.assert_array_equal(np.isfinite(fast), np.isfinite(slow))
+        ok = np.isfinite(slow)
+        # Roots of the same moment to the bracketing tolerance (1e-14 c_p in R tilt).
+        np.testing.assert_allclose(b.radius * fast[ok], b.radius * slow[ok], rtol=0,
+                                   atol=1e-12 * cp)

@@ -41,7 +41,8 @@ small retreat ``r < 0`` down to a fold, beyond which the pad unloads (the model 
 loaded branch while it exists: no hysteresis is tracked).  The eccentricity ratio
 ``|q|/c_b`` may exceed 1 because the journal can move between two pads.
 
-The bearing object caches its last static equilibrium; treat its attributes as immutable.
+The bearing object caches its last static equilibrium, and earlier solutions as starting
+guesses (see below); treat its attributes as immutable.
 
 Linearisation and condensation
 ------------------------------
@@ -57,6 +58,29 @@ nothing because the pressure is zero there).  Without pad inertia the pad equati
 static limit (with ``C`` from the first-order term in ``omega``).  Because a pad only pushes
 through its pivot, each reduced pad impedance is ``z_k e_p e_p^T``: ``K`` and ``C`` are
 symmetric, and for the symmetric load-between-pads case the cross terms vanish.
+
+Numerical method
+----------------
+The equations and tolerances are those of the reference scheme (one pad at a time, each tilt
+by ``brentq`` on ``M``, Newton on ``(x, y)`` with the pads re-equilibrated at every iterate,
+from a log-bisection along the load line; kept as ``_tilt_equilibrium``/``_newton``/
+``_load_line_guess`` and as the fallback).  The fast path gives the same answer (to the
+convergence tolerance) several ten times faster:
+
+* all pads' films in one numpy pass (:meth:`TiltingPadBearing._films`), same Gauss nodes;
+* pad tilts by a safeguarded, bracketed Newton iteration on ``M(u) (u_max - u)^2`` with the
+  analytical ``dM/du``, to the ``brentq`` tolerance ``1e-14 c_p + 4 eps |u|``;
+* the journal position and the loaded pads' tilts as one Newton system (the pad moment
+  equations condensed into the ``2x2`` step), stopping where the reference does: force
+  residual ``<= 1e-12`` of the force level *and* every pad's tilt correction within the pad
+  tolerance at the same point; it turns into the reference iteration (pads re-equilibrated
+  at every point) where the joint step makes no progress, e.g. next to a fold;
+* the start: the static problem depends only on ``W / force_scale(speed)`` (positions scale
+  with ``c_p``), so earlier solutions of the same bearing at nearby values of that
+  nondimensional load are inter/extrapolated into a start (only a start: every answer is
+  converged from it); else Newton on ``log F_y`` along the load line;
+* for ``pivot_offset > 0.5`` the fold approach ``r_f`` (the same for every pad) is found
+  once; pads within ``1e-6 c_p`` of it are decided by the bracketing reference search.
 """
 
 from __future__ import annotations
@@ -81,19 +105,29 @@ _WHO = "tilting-pad bearing"
 _N_PANELS = 8
 _N_GAUSS = 16
 _TWO_PI = 2.0 * math.pi
+_EPS4 = 4.0 * np.finfo(float).eps  # relative tolerance of the tilt roots (as brentq's rtol)
 _XG, _WG = np.polynomial.legendre.leggauss(_N_GAUSS)
-_PANEL_STEPS = np.arange(_N_PANELS + 1, dtype=float)
 _ARC_CANDIDATES = np.array([-1.0, 0.0, 1.0])
 # Nodes and weights of composite_gauss on [lo, lo + span], as fractions of span.
 _TAU = (((np.arange(_N_PANELS) + 0.5) / _N_PANELS)[:, None] + _XG / (2 * _N_PANELS)).ravel()
 _OMEGA_W = np.tile(_WG / (2 * _N_PANELS), _N_PANELS)
-# Entries (cc, cs, ss) = (0, 1, 2) of the 2x2 moment matrices, row-major.
-_VV_INDEX = np.array([2, 3, 3, 4])
-_VVD_INDEX = np.array([3, 2, 4, 3])
-_VVD_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])
+# Gather from the (3 weights x 5 functions) sums of _films, flattened: the 2x2 matrices
+# sum w1 v v'^T = [[-cs, cc], [-ss, cs]] (weight row 1), sum w2 v v^T (row 2) and
+# sum w3 v v^T = [[cc, cs], [cs, ss]] (row 1), row-major; functions (c, s, cc, cs, ss).
+_A_INDEX = np.array([5 + 3, 5 + 2, 5 + 4, 5 + 3, 10 + 2, 10 + 3, 10 + 3, 10 + 4,
+                     5 + 2, 5 + 3, 5 + 3, 5 + 4])
+_A_SIGN = np.array([-1.0, 1.0, -1.0, 1.0] + [1.0] * 8)
 _MAX_NEWTON = 60  # per pad-tilt solve; then the bracketing reference method takes over
+_MAX_NEWTON_RETREATING = 15  # the same for a retreating pad (offset pivot)
 _WARM_START_SIZE = 64  # stored solutions per bearing (starting guesses only)
 _WARM_START_RANGE = 3.0  # max |log| distance in nondimensional load to reuse one
+_LOG_STEP_MAX = math.log(1e3)  # largest log-displacement step of the cold start
+_COLD_RTOL = 0.03  # relative tilt tolerance on the way to the cold start (not the answer)
+_COLD_GAP = 0.3  # |log(F_y / W)| at which the load-line search hands over to Newton
+_FOLD_BAND = 1e-6  # |r/c_p - fold| within which the bracketing method decides a pad
+_JOINT_MAX_ITER = 30  # joint Newton budget (then the reference scheme takes over)
+_JOINT_MIN_STEP = 1e-6  # smallest joint Newton step fraction (likewise)
+_NESTED_SWITCH = 0.1  # joint step fraction below which the pads are re-equilibrated instead
 
 
 @dataclass
@@ -116,6 +150,16 @@ class TiltingPadEquilibrium:
     eccentricity_ratio: float
     attitude_angle: float
     iterations: int
+
+
+def _solve2(K, rhs):
+    """``K^-1 rhs`` for a 2x2 ``K``; least squares (minimum norm) when K is singular."""
+    det = K[0, 0] * K[1, 1] - K[0, 1] * K[1, 0]
+    scale = abs(K).max() ** 2
+    if abs(det) > 1e-10 * scale:
+        return np.array([(K[1, 1] * rhs[0] - K[0, 1] * rhs[1]) / det,
+                         (K[0, 0] * rhs[1] - K[1, 0] * rhs[0]) / det])
+    return np.linalg.lstsq(K, rhs, rcond=None)[0]
 
 
 class TiltingPadBearing:
@@ -202,8 +246,10 @@ class TiltingPadBearing:
         self._T[:, 0, 0] = self._T[:, 1, 1] = 1.0
         self._T[:, 2, 0] = -self.radius * self._st
         self._T[:, 2, 1] = self.radius * self._ct
-        self._starts = []  # nondimensional equilibria: starting guesses for Newton
-        self._r_unloaded = -math.inf  # largest r/c_p found beyond the fold (offset pivots)
+        self._Tt = self._T.transpose(0, 2, 1).copy()
+        self._starts = []  # nondimensional equilibria: starting guesses for Newton only
+        self._fold = None  # r/c_p at the fold of a retreating pad (offset pivot), lazily
+        self._last_state = None  # (q, tilts, K3, C3) of the last equilibrium computed
 
     def __repr__(self):
         names = ("diameter", "length", "clearance_ratio", "viscosity", "pads", "pad_arc",
@@ -311,10 +357,24 @@ class TiltingPadBearing:
             b = b - vxe
         n = idx.size
         # Positive-pressure arcs (as positive_film_arcs): -G = rho sin(theta + beta) > 0.
-        beta = np.arctan2(-b, -a)
-        if self._n_arcs == 1:
-            # A pad arc <= pi meets one positive half period of the sinusoid at most.
-            sigma = np.mod(lead + beta, _TWO_PI)
+        if self._n_arcs == 1 and n <= 8:
+            # A pad arc <= pi meets one positive half period of the sinusoid at most (few
+            # pads: plain floats are quicker than small arrays).
+            lo, span = np.empty(n), np.empty(n)
+            for i, (ld, tr, ai, bi) in enumerate(zip(lead.tolist(), trail.tolist(), a.tolist(),
+                                                     b.tolist())):
+                sigma = (ld + math.atan2(-bi, -ai)) % _TWO_PI
+                if sigma < math.pi:
+                    lo_i, hi_i = ld, min(tr, ld + (math.pi - sigma))
+                else:  # the leading edge is in a diverging film
+                    lo_i = ld + (_TWO_PI - sigma)
+                    hi_i = min(tr, lo_i + math.pi)
+                lo[i] = lo_i
+                span[i] = hi_i - lo_i if hi_i - lo_i > 1e-14 and (ai != 0.0 or bi != 0.0) else 0.0
+            theta = lo[:, None] + span[:, None] * _TAU
+            w = span[:, None] * _OMEGA_W
+        elif self._n_arcs == 1:
+            sigma = np.mod(lead + np.arctan2(-b, -a), _TWO_PI)
             late = sigma >= math.pi  # the pad's leading edge is in a diverging film
             lo = lead + late * (_TWO_PI - sigma)
             span = np.minimum(trail, lo + (math.pi - (~late) * sigma)) - lo
@@ -322,6 +382,7 @@ class TiltingPadBearing:
             theta = lo[:, None] + span[:, None] * _TAU
             w = span[:, None] * _OMEGA_W
         else:
+            beta = np.arctan2(-b, -a)
             kk = np.floor((lead + beta) / _TWO_PI)
             base = _TWO_PI * (kk[:, None] + _ARC_CANDIDATES) - beta[:, None]
             lo = np.maximum(lead[:, None], base)
@@ -352,18 +413,22 @@ class TiltingPadBearing:
         np.multiply(np.maximum(-g, 0.0), wih3, out=wts[0])
         wts[1] = wih3
         np.multiply(wih3 / h, g, out=wts[2])
-        sums = np.einsum("anm,bnm->nab", wts, trig)  # (n, 3, 5): (p, w3, w2/3) x (c, s, cc, cs, ss)
+        # (n, 3, 5): weights (w P, w mu L^3/h^3, w G mu L^3/h^4) x (c, s, cc, cs, ss)
+        sums = np.einsum("anm,bnm->nab", wts, trig)
         force = -r_ * sums[:, 0, :2]
         moment = r_ * (-force[:, 0] * st + force[:, 1] * ct)
-        # sum w1 v v'^T = (Omega/2) [[-cs, cc], [-ss, cs]],  sum w v v^T = [[cc, cs], [cs, ss]].
-        a12 = (0.5 * speed) * sums[:, 1, _VVD_INDEX] * _VVD_SIGN - 3.0 * sums[:, 2, _VV_INDEX]
-        T = self._T[idx]
-        Tt = T.transpose(0, 2, 1)
-        K3 = np.matmul(np.matmul(T, (r_ * a12).reshape(n, 2, 2)), Tt)
+        # sum w1 v v'^T = (Omega/2) [[-cs, cc], [-ss, cs]],  sum w v v^T = [[cc, cs], [cs, ss]]:
+        # entries of R [sum w1 v v'^T, -3 sum w2 v v^T, sum w3 v v^T] in one gather.
+        e = sums.reshape(n, 15)[:, _A_INDEX] * (_A_SIGN * np.array([0.5 * r_ * speed, -3.0 * r_,
+                                                                     r_]).repeat(4))
+        inner = np.empty((n, 2, 4))
+        np.add(e[:, :4], e[:, 4:8], out=inner[:, 0])
+        inner[:, 1] = e[:, 8:]
+        kc = np.matmul(np.matmul(self._T[idx][:, None], inner.reshape(n, 2, 2, 2)),
+                       self._Tt[idx][:, None])  # (n, 2, 3, 3): K3, C3
         if derivatives < 2:
-            return force, moment, K3
-        C3 = np.matmul(np.matmul(T, (r_ * sums[:, 1, _VV_INDEX]).reshape(n, 2, 2)), Tt)
-        return force, moment, K3, C3
+            return force, moment, kc[:, 0]
+        return force, moment, kc[:, 0], kc[:, 1]
 
     def _check_films(self, idx, xe, ye, lead, trail):
         """Vectorised :meth:`_check_film`: raise unless h > 0 on every listed pad arc."""
@@ -485,13 +550,83 @@ class TiltingPadBearing:
         """Tangential position ``u`` at which the film of a pad with approach ``r_eff`` closes."""
         cp = self.pad_clearance
         phi_t = (1.0 - self.pivot_offset) * self.pad_arc
-        r_eff = np.asarray(r_eff, dtype=float)
-        inside = np.arccos(np.clip(r_eff / cp, -1.0, 1.0)) <= phi_t
+        cos_t = math.cos(phi_t)
+        # acos(r/c_p) <= phi_t: the minimum film can sit inside the arc.
+        inside = r_eff >= cp * cos_t
         return np.where(
             inside,
             np.sqrt(np.maximum(cp * cp - r_eff * r_eff, 0.0)),
-            (cp - r_eff * math.cos(phi_t)) / math.sin(phi_t),
+            (cp - r_eff * cos_t) / math.sin(phi_t),
         )
+
+    def _fold_approach(self):
+        """Approach ``r/c_p`` [-] below which a retreating offset-pivot pad is unloaded.
+
+        For ``pivot_offset > 0.5`` the loaded branch of ``M(u) = 0`` ends at a fold, where
+        ``M = dM/du = 0`` with ``d2M/du2 < 0``.  Every pad has the same geometry and
+        ``M / force_scale`` depends on ``(r, u) / c_p`` only, so the fold is one number per
+        bearing, located once by Newton on ``(M, dM/du) = 0`` in ``(r, u)`` (second
+        derivatives by central differences of the analytical ``dM/du``), started at the
+        maximum of ``M`` for ``r = 0`` or else inside the bracket of a coarse scan of
+        ``max_u M`` over ``r``.  ``-inf`` if not found cleanly: then the bracketing method
+        decides every retreating pad.
+        """
+        if self._fold is None:
+            self._fold = -math.inf
+            cp = self.pad_clearance
+            fold = self._fold_newton(0.0, 0.15 * float(self._u_max(0.0)), (-cp, 0.0))
+            if fold is None:
+                rho = np.linspace(-0.98, 0.0, 25)
+                frac = np.linspace(0.0, 1.0, 22)[1:-1]
+                r_grid = np.repeat(rho * cp, frac.size)
+                u_grid = (self._u_max(rho * cp)[:, None] * (1.0 - 1e-9) * frac).ravel()
+                m_grid = self._fold_eval(r_grid, u_grid)[0].reshape(rho.size, frac.size)
+                positive = m_grid.max(axis=1) > 0.0
+                i = rho.size - 1
+                while i > 0 and positive[i - 1]:
+                    i -= 1
+                if positive[-1] and i > 0:
+                    u0 = u_grid.reshape(rho.size, frac.size)[i, int(np.argmax(m_grid[i]))]
+                    fold = self._fold_newton(0.5 * (rho[i - 1] + rho[i]) * cp, u0,
+                                             (rho[max(i - 2, 0)] * cp, rho[i] * cp))
+            if fold is not None:
+                self._fold = fold / cp
+        return self._fold
+
+    def _fold_eval(self, r, u):
+        """Moment, dM/du and dM/dr of pad 0 at approach ``r`` and tangential position ``u``
+        (arrays [m]), at unit speed."""
+        ct, st, r_ = self._ct[0], self._st[0], self.radius
+        idx = np.zeros(r.size, dtype=int)
+        _, m, k3 = self._films(idx, r * ct - u * st, r * st + u * ct, 1.0, derivatives=1,
+                               check=False)
+        return m, -k3[:, 2, 2] / r_, -(k3[:, 2, 0] * ct + k3[:, 2, 1] * st)
+
+    def _fold_newton(self, r, u, bounds):
+        """Newton on ``(M, dM/du) = 0`` from ``(r, u)`` with ``r`` kept inside ``bounds``;
+        the fold approach ``r`` [m] or None."""
+        cp = self.pad_clearance
+        h = 1e-6 * cp
+        for _ in range(20):
+            m, mu, mr = self._fold_eval(np.array([r, r + h, r - h, r, r]),
+                                        np.array([u, u, u, u + h, u - h]))
+            m_ur = (mu[1] - mu[2]) / (2.0 * h)
+            m_uu = (mu[3] - mu[4]) / (2.0 * h)
+            det = mr[0] * m_uu - mu[0] * m_ur
+            if not (math.isfinite(det) and det != 0.0):
+                return None
+            dr = -(m_uu * m[0] - mu[0] * mu[0]) / det
+            du = -(mr[0] * mu[0] - m_ur * m[0]) / det
+            if abs(dr) <= 1e-13 * cp and abs(du) <= 1e-13 * cp:
+                return r if m_uu < 0.0 and bounds[0] <= r <= bounds[1] else None
+            lam = 1.0
+            while not (bounds[0] <= r + lam * dr <= bounds[1]
+                       and 0.0 < u + lam * du < self._u_max(r + lam * dr) * (1.0 - 1e-9)):
+                lam *= 0.5
+                if lam < 1e-6:
+                    return None
+            r, u = r + lam * dr, u + lam * du
+        return None
 
     def _tilt_equilibrium(self, k, x, y, speed):
         """Tilt [rad] with zero pivot moment for pad k, or NaN if the pad is unloaded.
@@ -523,9 +658,11 @@ class TiltingPadBearing:
         else:
             u_max = (cp - r_eff * math.cos(phi_t)) / math.sin(phi_t)
         r_ = self.radius
+        kk = np.array([k])
 
         def moment(u):
-            return self._pad_film(k, x, y, (u - s_j) / r_, speed)[1]
+            t = np.array([(u - s_j) / r_])
+            return float(self._films(kk, *self._effective(kk, x, y, t), speed, check=False)[1][0])
 
         hi = u_max * (1.0 - 1e-9)
         lo = 0.0
@@ -553,117 +690,145 @@ class TiltingPadBearing:
         u = brentq(moment, lo, hi, xtol=1e-14 * cp, rtol=4.0 * np.finfo(float).eps, maxiter=500)
         return (u - s_j) / r_
 
-    def _solve_pads(self, x, y, speed, guess=None):
+    def _classify(self, x, y):
+        """Approach ``r`` and tangential position ``s = q . e_t`` of every pad [m] at journal
+        centre ``(x, y)``, and the pads that may be loaded (the reference rules)."""
+        cp = self.pad_clearance
+        r_all = x * self._ct + y * self._st + self.preload * cp
+        s_all = y * self._ct - x * self._st
+        if (r_all >= cp).any():
+            k = int(np.argmax(r_all >= cp))
+            raise BevelRotorError(
+                f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m"
+            )
+        cand = r_all > 1e-12 * cp
+        if self.pivot_offset > 0.5:
+            # Offset pivot: a retreating pad may still be on its loaded branch, down to the
+            # fold (the same approach r_f for every pad).  Pads near r_f are left to the
+            # bracketing method (see _solve_pads); those clearly below it are unloaded.
+            cand |= (r_all > -cp) & (r_all > (self._fold_approach() - _FOLD_BAND) * cp)
+        return r_all, s_all, cand
+
+    def _tilt_steps(self, u, u_max, moment, k3):
+        """Safeguarded-Newton data of the pad tilt equation at tangential positions ``u``.
+
+        Newton on ``f(u) = M(u) (u_max - u)^2`` (the root of ``M``; the factor removes the
+        pole of ``M`` where the film closes).  Returns ``dM/du``, the Newton step (0 where
+        ``f' >= 0``), whether it is a Newton step, and the reference tolerance
+        ``1e-14 c_p + 4 eps |u|`` (that of the bracketing method).
+        """
+        dm = k3[:, 2, 2] * (-1.0 / self.radius)
+        d = u_max - u
+        df = (dm * d - 2.0 * moment) * d
+        newton = df < 0.0
+        step = (moment * d * d) / np.where(newton, -df, 1.0) * newton
+        tol = 1e-14 * self.pad_clearance + _EPS4 * np.abs(u)
+        return dm, step, newton, tol
+
+    def _solve_pads(self, x, y, speed, guess=None, rtol=0.0):
         """Re-equilibrate all pads at journal centre ``(x, y)``: the fast path.
 
         The stable root of each loaded pad's pivot moment is found by a safeguarded Newton
-        iteration, vectorised over the pads, on ``f(u) = M(u) (u_max - u)^2`` (same root;
-        the factor removes the pole of ``M`` where the film closes), using the analytical
+        iteration (:meth:`_tilt_steps`), vectorised over the pads, using the analytical
         ``dM/du``.  It stops when the Newton correction is below the reference tolerance
-        (``1e-14 c_p + 4 eps |u|``) and keeps the last evaluated point, so forces, moments
-        and ``K3`` are consistent with the returned tilts.  A root is accepted only with
-        ``dM/du < 0`` (the stable, loaded branch, unique on ``(0, u_max)``); anything else
-        falls back to the bracketing :meth:`_tilt_equilibrium`.
+        and keeps the last evaluated point, so forces, moments and ``K3`` are consistent
+        with the returned tilts.  A root is accepted only with ``dM/du < 0`` (the stable,
+        loaded branch, unique on ``(0, u_max)``); anything else falls back to the bracketing
+        :meth:`_tilt_equilibrium`.
 
         ``guess`` (N,) start tilts [rad], NaN = none (then a fraction of ``u_max``).
-        Returns tilts (N,) (NaN = unloaded), forces (N, 2), moments (N,), ``K3`` (N, 3, 3)
-        (zero for unloaded pads).
+        ``rtol`` > 0 loosens the tolerance to ``rtol |u|`` (starting points only).
+        Returns tilts (N,) (NaN = unloaded), forces (N, 2), moments (N,), ``K3`` and ``C3``
+        (N, 3, 3) (zero for unloaded pads).
         """
         n = self.pads
-        cp = self.pad_clearance
         r_ = self.radius
-        ct, st = self._ct, self._st
-        r_all = x * ct + y * st + self.preload * cp
-        s_all = -x * st + y * ct
+        r_all, s_all, cand = self._classify(x, y)
         tilts = np.full(n, math.nan)
         forces = np.zeros((n, 2))
         moments = np.zeros(n)
         K3 = np.zeros((n, 3, 3))
-        touch = r_all >= cp
-        if touch.any():
-            k = int(np.argmax(touch))
-            raise BevelRotorError(
-                f"{_WHO}: journal touches pad {k} at its pivot (x, y) = ({x!r}, {y!r}) m"
-            )
-        approaching = r_all > 1e-12 * cp
-        cand = approaching.copy()
-        if self.pivot_offset > 0.5:
-            # Offset pivot: a retreating pad may still be on its loaded branch (above the
-            # fold).  All pads share one geometry, and the fold is a single threshold of
-            # r/c_p: an approach at or below one already found unloaded is unloaded too.
-            cand |= (r_all > -cp) & (r_all > self._r_unloaded * cp)
+        C3 = np.zeros((n, 3, 3))
         idx = np.flatnonzero(cand)
         if idx.size == 0:
-            return tilts, forces, moments, K3
+            return tilts, forces, moments, K3, C3
         r = r_all[idx]
         s_j = s_all[idx]
         u_max = self._u_max(r)
         hi = u_max * (1.0 - 1e-9)
         lo = np.zeros(idx.size)
-        # Start: the guess where it is inside the bracket, else a fraction of u_max.
-        u = np.where(r > 0.0, 0.4, 0.15) * u_max
+        # Start: the guess where it is inside the bracket, else a fraction of u_max (a
+        # rough fit of the solution, which grows from 0 at r = 0 to ~0.6 u_max at r -> c_p;
+        # an offset pivot tilts the pad already at r = 0).
+        frac = 0.6 * np.maximum(r / self.pad_clearance, 1e-6) ** 0.7
+        frac = np.maximum(frac, 0.15 if self.pivot_offset > 0.5 else 1e-3)
+        u = np.minimum(frac, 0.6) * u_max
         if guess is not None:
-            ug = s_j + r_ * np.asarray(guess, dtype=float)[idx]
-            ok = np.isfinite(ug) & (ug > 0.0) & (ug < hi)
-            u = np.where(ok, ug, u)
-        tol_abs = 1e-14 * cp
-        eps4 = 4.0 * np.finfo(float).eps
+            ug = s_j + r_ * guess[idx]
+            ok = (ug > 0.0) & (ug < hi)  # False for NaN
+            u[ok] = ug[ok]
         act = np.arange(idx.size)
         fallback = []
-        for _ in range(_MAX_NEWTON):
+        if self.pivot_offset > 0.5:
+            # Next to the fold the loaded branch is decided by the bracketing method alone.
+            near = np.abs(r / self.pad_clearance - self._fold_approach()) <= _FOLD_BAND
+            if near.any():
+                fallback = act[near].tolist()
+                act = act[~near]
+        for it in range(_MAX_NEWTON):
+            if it == _MAX_NEWTON_RETREATING:
+                # A retreating (offset-pivot) pad that has not converged by now is left to
+                # the bracketing method: its loaded branch may not exist.
+                slow = r[act] <= 1e-12 * self.pad_clearance
+                fallback.extend(act[slow].tolist())
+                act = act[~slow]
+            if act.size == 0:
+                break
             k_act = idx[act]
             ua = u[act]
             t_act = (ua - s_j[act]) / r_
-            try:
-                fa, ma, ka = self._films(k_act, *self._effective(k_act, x, y, t_act), speed,
-                                         derivatives=1)
-            except BevelRotorError:  # cannot happen inside (0, u_max); be safe
-                fallback.extend(act.tolist())
-                act = act[:0]
-                break
-            dm = -ka[:, 2, 2] / r_
-            d = u_max[act] - ua
-            f = ma * d * d
-            df = dm * d * d - 2.0 * ma * d
+            # Inside (0, u_max) every film is open: no closure test needed.
+            fa, ma, ka, ca = self._films(k_act, *self._effective(k_act, x, y, t_act), speed,
+                                         derivatives=2, check=False)
+            dm, step, newton, tol = self._tilt_steps(ua, u_max[act], ma, ka)
+            if rtol:
+                tol = np.maximum(tol, rtol * ua)
             # The stable root lies to the right where M > 0 or M rises (left of the
             # maximum), to the left where M < 0 and falls.
-            left = (f > 0.0) | (dm >= 0.0)
-            lo_a = np.where(left, np.maximum(lo[act], ua), lo[act])
-            hi_a = np.where(left, hi[act], np.minimum(hi[act], ua))
+            left = (ma > 0.0) | (dm >= 0.0)
+            lo_a = np.where(left, ua, lo[act])
+            hi_a = np.where(left, hi[act], ua)
             lo[act], hi[act] = lo_a, hi_a
-            newton = df < 0.0
-            step = np.where(newton, -f / np.where(newton, df, -1.0), 0.0)
-            tol = tol_abs + eps4 * np.abs(ua)
-            conv = newton & (dm < 0.0) & ((np.abs(step) <= tol) | (f == 0.0))
+            conv = newton & (dm < 0.0) & ((np.abs(step) <= tol) | (ma == 0.0))
             if conv.any():
                 kc = k_act[conv]
                 tilts[kc] = t_act[conv]
                 forces[kc] = fa[conv]
                 moments[kc] = ma[conv]
                 K3[kc] = ka[conv]
+                C3[kc] = ca[conv]
+                if conv.all():
+                    act = act[:0]
+                    break
             u_new = ua + step
             inside = newton & (u_new > lo_a) & (u_new < hi_a)
-            u_new = np.where(inside, u_new, 0.5 * (lo_a + hi_a))
-            u[act] = u_new
+            u[act] = np.where(inside, u_new, 0.5 * (lo_a + hi_a))
             # Give up on pads whose bracket collapsed without a stable root.
             stuck = ~conv & (hi_a - lo_a <= tol)
-            fallback.extend(act[stuck].tolist())
+            if stuck.any():
+                fallback.extend(act[stuck].tolist())
             act = act[~conv & ~stuck]
-            if act.size == 0:
-                break
         fallback.extend(act.tolist())
         for j in fallback:
             k = int(idx[j])
             t = self._tilt_equilibrium(k, x, y, speed)
             if math.isnan(t):
-                if not r[j] > 1e-12 * cp:
-                    self._r_unloaded = max(self._r_unloaded, r[j] / cp)
                 continue
             kk = np.array([k])
-            fk, mk, kk3 = self._films(kk, *self._effective(kk, x, y, np.array([t])), speed,
-                                      derivatives=1)
-            tilts[k], forces[k], moments[k], K3[k] = t, fk[0], mk[0], kk3[0]
-        return tilts, forces, moments, K3
+            fk, mk, kk3, kc3 = self._films(kk, *self._effective(kk, x, y, np.array([t])), speed,
+                                           derivatives=2)
+            tilts[k], forces[k], moments[k], K3[k], C3[k] = t, fk[0], mk[0], kk3[0], kc3[0]
+        return tilts, forces, moments, K3, C3
 
     def equilibrate_pads(self, x, y, speed):
         """Pad tilts [rad] with zero film moment about every pivot (NaN = unloaded pad).
@@ -709,28 +874,23 @@ class TiltingPadBearing:
             )
             return K.sum(axis=0), C.sum(axis=0)
         z = k3 + 1j * omega_w * c3
-        zr = z[:, :2, :2] - z[:, :2, 2][:, :, None] * z[:, 2, :2][:, None, :] / z[:, 2, 2][:, None, None]
-        zr = zr.sum(axis=0)
+        zqd = z[:, :2, 2] / z[:, 2, 2][:, None]
+        zr = (z[:, :2, :2] - zqd[:, :, None] * z[:, 2, :2][:, None, :]).sum(axis=0)
         return zr.real, zr.imag / omega_w
-
-    def _reduced(self, x, y, tilts, speed, omega_w):
-        """Sum of condensed pad coefficients (K, C) at whirl frequency omega_w [rad/s]."""
-        idx = np.flatnonzero(np.isfinite(tilts))
-        if idx.size == 0:
-            return np.zeros((2, 2)), np.zeros((2, 2))
-        _, _, k3, c3 = self._films(idx, *self._effective(idx, x, y, tilts[idx]), speed,
-                                   derivatives=2)
-        return self._condense(k3, c3, omega_w)
 
     # ------------------------------------------------------------------ bearing level
     def equilibrium(self, load, speed, max_iter=60):
         """Journal position and pad tilts balancing the static load.
 
-        Newton iteration on the journal position using the exact static reduced stiffness
-        as Jacobian (pads re-equilibrated at each iterate), with backtracking.  The start is
-        the nearest earlier solution of this bearing in the nondimensional load
-        ``W / force_scale(speed)`` (the static problem depends on nothing else), else a
-        log-bisection along the load line.
+        Newton iteration on the journal position and the loaded pads' tilts together, with
+        the exact Jacobian (the pad condensation of the reference scheme) and backtracking.
+        It stops where the reference scheme does: every pad's tilt correction below the
+        pad tolerance and a force residual below ``1e-12`` of the force level.  The start is
+        predicted from earlier solutions of this bearing at nearby nondimensional loads
+        ``W / force_scale(speed)`` (the static problem depends on nothing else), else found
+        by a Newton iteration in log-displacement along the load line.  If either start
+        fails, the reference scheme runs: a log-bisection along the load line, then Newton
+        on the journal position alone with the pads re-equilibrated at every iterate.
 
         Parameters
         ----------
@@ -754,17 +914,20 @@ class TiltingPadBearing:
             )
         zeta = w / self.force_scale(omega)
         result = None
-        start = self._warm_start(zeta)
-        if start is not None:
+        for start in (self._warm_start, self._cold_start):
             try:
-                result = self._newton(w, omega, start[:2], start[2], max_iter, load)
+                q0, state = start(w, zeta, omega)
+                if q0 is not None:
+                    result = self._joint_newton(w, omega, q0, state, max_iter, load)
+                    break
             except BevelRotorError:
-                result = None  # e.g. a pad set change on the way: start again, cold
+                pass  # no convergence from this start: try the next one
         if result is None:
             q0, guess = self._load_line_guess(w, omega)
             result = self._newton(w, omega, q0, guess, max_iter, load)
-        q, (tilts, forces, moments, _), it = result
+        q, (tilts, forces, moments, k3, c3), it = result
         self._remember(zeta, q, tilts)
+        self._last_state = (q, tilts, k3, c3)
         e = math.hypot(q[0], q[1])
         down = -1.0 if w >= 0 else 1.0  # unit load direction along y
         att = math.atan2(q[0] * -down, q[1] * down) if e > 0 else 0.0
@@ -780,31 +943,172 @@ class TiltingPadBearing:
             iterations=it,
         )
 
-    def _newton(self, w, omega, q, guess, max_iter, load):
-        """Newton iteration on the journal position (the reference scheme, fast pad solves).
+    @staticmethod
+    def _converged(res, forces, w):
+        # Force level of the convergence test: preload forces count, not only W.
+        size = abs(w) + np.sqrt((forces * forces).sum(axis=1)).sum()
+        return math.hypot(res[0], res[1]) <= 1e-12 * size
 
-        Returns ``(q, (tilts, forces, moments, K3), iterations)``.
+    def _joint_newton(self, w, omega, q, state, max_iter, load):
+        """Newton on ``(x, y)`` and the loaded pads' tilts as one system.
+
+        Per loaded pad ``dM_k = -(K3_dq dq + K3_dd dtilt_k)`` is solved for ``dtilt_k``
+        and condensed, so the journal step solves ``K_red dq = res - sum K3_qd M / K3_dd``
+        (``K_red`` the static reduced stiffness); the pads follow to first order.  The merit
+        is that right-hand side (the residual left once the pads are re-equilibrated, to
+        first order).  A step that changes the loaded pad set, or leaves a pad's bracket
+        ``(0, u_max)``, re-equilibrates the pads exactly at the trial point instead.
+        ``state`` = ``(tilts, forces, moments, K3, C3)`` at ``q``, or start tilts (N,) only.
+        Converged, as the reference scheme, when the force residual is below ``1e-12`` of the
+        force level and every loaded pad's Newton tilt correction is below the pad
+        tolerance, at the same evaluated point.
+        """
+        q = np.asarray(q, dtype=float)
+        if isinstance(state, tuple):
+            pt = self._joint_compact(q, state)
+        else:  # start tilts only: evaluate (or equilibrate) there
+            pt = self._joint_point(q, state, np.isfinite(state), omega)
+        cur = self._joint_analysis(w, pt)
+        tail = 0
+        nested = False  # once set, pads are re-equilibrated at every trial point
+        # A fast attempt: on trouble the caller falls back to the reference scheme, which
+        # keeps the full iteration and backtracking budget.
+        max_iter = min(max_iter, _JOINT_MAX_ITER)
+        for it in range(max_iter + 1):
+            conv, pads_ok, K, rhs, merit = cur
+            idx, tilts, _, mo, k3 = pt[:5]
+            if conv:
+                if pads_ok:
+                    return q, self._joint_expand(pt), it
+                tail += 1
+                if tail == 3:
+                    # Force balance reached but the tilts lag (round-off): finish them with
+                    # the pad iteration itself, as the reference does.
+                    pt = self._joint_compact(q, self._solve_pads(q[0], q[1], omega,
+                                                                 self._joint_expand(pt)[0]))
+                    cur = self._joint_analysis(w, pt)
+                    if cur[0]:
+                        return q, self._joint_expand(pt), it
+                    continue
+            if it == max_iter or idx.size == 0:
+                break
+            dq = _solve2(K, rhs)
+            dtilt = (mo - k3[:, 2, :2] @ dq) / k3[:, 2, 2]
+            loaded = np.zeros(self.pads, dtype=bool)
+            loaded[idx] = True
+            base = np.full(self.pads, math.nan)
+            lam = 1.0
+            restart = False
+            while True:
+                trial = q + lam * dq
+                base[idx] = tilts + lam * dtilt
+                try:
+                    new = self._joint_point(trial, base, loaded, omega, exact=nested)
+                    nxt = self._joint_analysis(w, new)
+                    if nxt[4] < (1.0 - 1e-4 * lam) * merit or nxt[0]:
+                        break
+                except BevelRotorError:
+                    pass  # step left the admissible region: shorten it
+                lam *= 0.5
+                if lam < _NESTED_SWITCH and not nested:
+                    # The joint linearisation is poor (e.g. a pad near its fold, where dM/du
+                    # -> 0): go on as the reference scheme, pads re-equilibrated everywhere.
+                    nested = restart = True
+                    pt = self._joint_compact(q, self._solve_pads(q[0], q[1], omega,
+                                                                 self._joint_expand(pt)[0]))
+                    cur = self._joint_analysis(w, pt)
+                    break
+                if lam < _JOINT_MIN_STEP:
+                    raise BevelRotorError(
+                        f"{_WHO}: static equilibrium not found for load {load!r} N"
+                    )
+            if not restart:
+                q, pt, cur = trial, new, nxt
+        raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
+
+    def _joint_analysis(self, w, pt):
+        """Convergence flags, condensed Newton system and merit of a joint point."""
+        idx, _, forces, mo, ko, _, u, u_max = pt
+        res = forces.sum(axis=0)
+        res[1] -= w
+        size = abs(w) + np.sqrt((forces * forces).sum(axis=1)).sum()
+        conv = math.hypot(res[0], res[1]) <= 1e-12 * size
+        dm, step, newton, tol = self._tilt_steps(u, u_max, mo, ko)
+        pads_ok = bool(np.all(newton & (dm < 0.0) & ((np.abs(step) <= tol) | (mo == 0.0))))
+        kdd = ko[:, 2, 2]
+        kdq = ko[:, 2, :2]
+        kqd = ko[:, :2, 2]
+        K = (ko[:, :2, :2] - kqd[:, :, None] * (kdq / kdd[:, None])[:, None, :]).sum(axis=0)
+        rhs = res - (kqd * (mo / kdd)[:, None]).sum(axis=0)
+        return conv, pads_ok, K, rhs, math.hypot(rhs[0], rhs[1])
+
+    def _joint_point(self, q, tilts, loaded, omega, exact=False):
+        """Joint-Newton point at ``q``: the loaded pads kept at ``tilts`` when the loaded set
+        and the brackets ``(0, u_max)`` are unchanged there, else (or if ``exact``)
+        re-equilibrated (``tilts`` as the guess).  Compact: ``(idx, tilts, F, M, K3, C3, u,
+        u_max)`` of the loaded pads.
+        """
+        r_all, s_all, cand = self._classify(q[0], q[1])
+        near_fold = self.pivot_offset > 0.5 and bool(np.any(
+            np.abs(r_all / self.pad_clearance - self._fold_approach()) <= _FOLD_BAND))
+        if np.array_equal(cand, loaded) and not near_fold and not exact:
+            idx = np.flatnonzero(loaded)
+            t = tilts[idx]
+            u = s_all[idx] + self.radius * t
+            u_max = self._u_max(r_all[idx])
+            if np.all((u > 0.0) & (u < u_max * (1.0 - 1e-9))):
+                f, m, k, c = self._films(idx, *self._effective(idx, q[0], q[1], t), omega,
+                                         derivatives=2, check=False)
+                return idx, t, f, m, k, c, u, u_max
+        guess = np.where(loaded, tilts, math.nan)
+        return self._joint_compact(q, self._solve_pads(q[0], q[1], omega, guess), r_all, s_all)
+
+    def _joint_compact(self, q, state, r_all=None, s_all=None):
+        """Compact joint point from a full pad state at ``q``."""
+        if r_all is None:
+            r_all, s_all, _ = self._classify(q[0], q[1])
+        tilts, forces, moments, k3, c3 = state
+        idx = np.flatnonzero(np.isfinite(tilts))
+        t = tilts[idx]
+        return (idx, t, forces[idx], moments[idx], k3[idx], c3[idx],
+                s_all[idx] + self.radius * t, self._u_max(r_all[idx]))
+
+    def _joint_expand(self, pt):
+        """Full pad state ``(tilts, forces, moments, K3, C3)`` from a compact joint point."""
+        idx, t, f, m, k, c = pt[:6]
+        n = self.pads
+        tilts = np.full(n, math.nan)
+        forces = np.zeros((n, 2))
+        moments = np.zeros(n)
+        K3 = np.zeros((n, 3, 3))
+        C3 = np.zeros((n, 3, 3))
+        tilts[idx], forces[idx], moments[idx], K3[idx], C3[idx] = t, f, m, k, c
+        return tilts, forces, moments, K3, C3
+
+    def _newton(self, w, omega, q, guess, max_iter, load):
+        """Reference scheme: Newton on the journal position, pads re-equilibrated at every
+        iterate (tilt guesses from the pads' first-order response to the step).
+
+        Returns ``(q, (tilts, forces, moments, K3, C3), iterations)``.
         """
         target = np.array([0.0, w])
         q = np.asarray(q, dtype=float)
 
         def evaluate(pos, tilt_guess):
             state = self._solve_pads(pos[0], pos[1], omega, tilt_guess)
-            # Force level of the convergence test: preload forces count, not only W.
-            size = abs(w) + np.linalg.norm(state[1], axis=1).sum()
-            return state, state[1].sum(axis=0) - target, size
+            return state, state[1].sum(axis=0) - target
 
-        state, res, size = evaluate(q, guess)
+        state, res = evaluate(q, guess)
         for it in range(max_iter + 1):
-            if np.linalg.norm(res) <= 1e-12 * size:
+            if self._converged(res, state[1], w):
                 break
             if it == max_iter:
                 raise BevelRotorError(f"{_WHO}: static equilibrium not found for load {load!r} N")
-            tilts, _, _, k3 = state
+            tilts, _, _, k3, _ = state
             loaded = np.isfinite(tilts)
             K, _ = self._condense(k3[loaded], None, 0.0)
             # F(q + dq) ~ F(q) - K dq = target.
-            dq = np.linalg.lstsq(K, res, rcond=None)[0]
+            dq = _solve2(K, res)
             # First-order tilt change of the loaded pads along dq (pad moment equations).
             dtilt = np.full(self.pads, math.nan)
             dtilt[loaded] = -(k3[loaded, 2, :2] @ dq) / k3[loaded, 2, 2]
@@ -813,7 +1117,7 @@ class TiltingPadBearing:
             while True:
                 trial = q + lam * dq
                 try:
-                    s_new, r_new, z_new = evaluate(trial, tilts + lam * dtilt)
+                    s_new, r_new = evaluate(trial, tilts + lam * dtilt)
                     if np.linalg.norm(r_new) < (1.0 - 1e-4 * lam) * res_norm:
                         break
                 except BevelRotorError:
@@ -823,42 +1127,132 @@ class TiltingPadBearing:
                     raise BevelRotorError(
                         f"{_WHO}: static equilibrium not found for load {load!r} N"
                     )
-            q, state, res, size = trial, s_new, r_new, z_new
+            q, state, res = trial, s_new, r_new
         return q, state, it
 
-    def _warm_start(self, zeta):
-        """Start ``(x, y, tilts)`` from the stored solution nearest in nondimensional load.
+    # ------------------------------------------------------------------ starting points
+    def _warm_start(self, w, zeta, omega):
+        """Start predicted from stored solutions at nearby nondimensional loads.
 
-        Positions scale with ``c_p`` and ``R tilt / c_p`` is dimensionless; only a start
-        for Newton, never the answer.
+        Stored: ``x/c_p``, ``y/c_p``, ``R tilt/c_p`` (dimensionless) against ``log |zeta|``.
+        With two stored solutions of the same pad set around (or just beside) ``zeta`` the
+        start is their linear inter/extrapolation, else the nearest one.  Only a start for
+        Newton, never the answer.  Returns ``(q, tilts)`` or ``(None, None)``.
         """
         if zeta == 0.0 or not self._starts:
-            return None
+            return None, None
         lz = math.log(abs(zeta))
-        best = None
-        for entry in self._starts:
-            if entry[0] == (zeta > 0.0):
-                dist = abs(entry[1] - lz)
-                if best is None or dist < best[0]:
-                    best = (dist, entry)
-        if best is None or best[0] > _WARM_START_RANGE:
-            return None
+        near = sorted((abs(e[1] - lz), i) for i, e in enumerate(self._starts)
+                      if e[0] == (zeta > 0.0))
+        if not near or near[0][0] > _WARM_START_RANGE:
+            return None, None
+        e0 = self._starts[near[0][1]]
+        vec = e0[2]
+        if len(near) > 1:
+            e1 = self._starts[near[1][1]]
+            span = e1[1] - e0[1]
+            same = np.array_equal(np.isnan(e0[2]), np.isnan(e1[2]))
+            if same and span != 0.0 and near[1][0] <= 3.0 * abs(span):
+                t = (lz - e0[1]) / span
+                vec = e0[2] + t * (e1[2] - e0[2])
         cp = self.pad_clearance
-        entry = best[1]
-        return entry[2] * cp, entry[3] * cp, entry[4] * (cp / self.radius)
+        return vec[:2] * cp, vec[2:] * (cp / self.radius)
 
     def _remember(self, zeta, q, tilts):
         if zeta == 0.0:
             return
         cp = self.pad_clearance
-        entry = (zeta > 0.0, math.log(abs(zeta)), q[0] / cp, q[1] / cp,
-                 tilts * (self.radius / cp))
-        self._starts.append(entry)
+        key = (zeta > 0.0, math.log(abs(zeta)))
+        vec = np.concatenate([np.asarray(q, dtype=float) / cp, tilts * (self.radius / cp)])
+        self._starts = [e for e in self._starts if e[:2] != key]  # the newest solution wins
+        self._starts.append(key + (vec,))
         if len(self._starts) > _WARM_START_SIZE:
             del self._starts[0]
 
+    def _cold_start(self, w, zeta, omega):
+        """Start on the load line: Newton on ``log F_y = log |W|`` in log-displacement.
+
+        A pad's force grows like a power of the journal's approach (like its square root
+        without preload), so Newton in log-log coordinates converges from far; it bisects
+        the bracket found so far when a step leaves it (the force jumps where an offset
+        pivot pad passes its fold).  Stops at ``|log(F_y / W)| < _COLD_GAP``; the pads are
+        equilibrated (loosely) at every point, starting from their tangent at the previous
+        point.  Returns ``(q, state)`` or ``(None, None)``.
+        """
+        if w == 0.0:
+            return np.zeros(2), self._solve_pads(0.0, 0.0, omega)
+        sgn = math.copysign(1.0, w)
+        cb, r_ = self.bearing_clearance, self.radius
+        ct, st = self._ct, self._st
+        pre = self.preload * self.pad_clearance
+        sigma = math.log(0.3)
+        below, above = -math.inf, math.inf  # log-displacements known to give F < W, F > W
+        prev = None  # (r, u, du/dr) of every pad at the last point
+        best = None
+        for _ in range(40):
+            y = -sgn * math.exp(sigma) * cb
+            r_new = y * st + pre
+            guess = None
+            if prev is not None:
+                r0, u0, dudr = prev
+                with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                    power = np.clip(r0 * dudr / u0, 0.05, 2.0)
+                    u_pow = u0 * (r_new / r0) ** power
+                    u_lin = u0 + dudr * (r_new - r0)
+                    u_g = np.where((r0 > 0.0) & (r_new > 0.0) & (u0 > 0.0), u_pow, u_lin)
+                guess = (u_g - y * ct) / r_
+            try:
+                state = self._solve_pads(0.0, y, omega, guess, rtol=_COLD_RTOL)
+            except BevelRotorError:  # a film closes: beyond the equilibrium
+                above = min(above, sigma)
+                sigma = self._bisect_log(sigma, below, above)
+                continue
+            tilts, forces, _, k3, _ = state
+            loaded = np.isfinite(tilts)
+            # Pad tangent: dM = 0 along the pivot direction gives du/dr = -R K_dq.e_p / K_dd.
+            with np.errstate(invalid="ignore", divide="ignore"):
+                dudr = -r_ * (k3[:, 2, 0] * ct + k3[:, 2, 1] * st) / k3[:, 2, 2]
+            prev = (r_new, y * ct + r_ * tilts, dudr)
+            fy = sgn * forces[:, 1].sum()
+            if fy <= 0.0 or not loaded.any():
+                below = max(below, sigma)
+                sigma = self._bisect_log(sigma + math.log(4.0), below, above)
+                continue
+            gap = math.log(abs(w) / fy)
+            if best is None or abs(gap) < best[0]:
+                best = (abs(gap), np.array([0.0, y]), state)
+            if abs(gap) < _COLD_GAP:
+                break
+            if gap > 0.0:
+                below = max(below, sigma)
+            else:
+                above = min(above, sigma)
+            if above - below < 1e-3:
+                break  # the force jumps across W here (a pad at its fold): start at the best
+            kyy = self._condense(k3[loaded], None, 0.0)[0][1, 1]
+            slope = math.exp(sigma) * cb * kyy / fy  # d log F / d log s
+            step = gap / slope if slope > 0.0 else math.copysign(math.log(2.0), gap)
+            sigma = self._bisect_log(sigma + max(-_LOG_STEP_MAX, min(_LOG_STEP_MAX, step)),
+                                     below, above)
+        if best is None:
+            return None, None
+        return best[1], best[2]
+
+    @staticmethod
+    def _bisect_log(sigma, below, above):
+        """``sigma`` if inside ``(below, above)``, else the bracket's midpoint (a factor 2
+        beyond its finite end while it is open)."""
+        if below < sigma < above:
+            return sigma
+        if below == -math.inf:
+            return above - math.log(2.0)
+        if above == math.inf:
+            return below + math.log(2.0)
+        return 0.5 * (below + above)
+
     def _load_line_guess(self, w, omega):
-        """Start for Newton: journal on the load line where the vertical film force ~ W.
+        """Reference start for Newton: journal on the load line where the vertical film
+        force ~ W.
 
         Log-bisection on the displacement: with zero preload a pad's force grows like the
         square root of the journal's approach, so Newton from a fixed start converges
@@ -869,21 +1263,22 @@ class TiltingPadBearing:
             return np.zeros(2), None
         sgn = math.copysign(1.0, w)
         lo, hi = math.log(1e-12), math.log(2.0)  # displacement / c_b
-        cp, cb, r_ = self.pad_clearance, self.bearing_clearance, self.radius
+        cb, r_ = self.bearing_clearance, self.radius
         ct, st = self._ct, self._st
+        pre = self.preload * self.pad_clearance
         u_frac = np.full(self.pads, math.nan)  # last pad solution, as a fraction of u_max
         guess_lo = None
         for _ in range(40):
             mid = 0.5 * (lo + hi)
             y = -sgn * math.exp(mid) * cb
             # Start the pads at the fractions of u_max found at the previous point.
-            r_eff = y * st + self.preload * cp
-            guess = (u_frac * self._u_max(r_eff) - y * ct) / r_
+            umax = self._u_max(y * st + pre)
+            guess = (u_frac * umax - y * ct) / r_
             try:
                 tilts, forces = self._solve_pads(0.0, y, omega, guess)[:2]
                 too_far = sgn * forces[:, 1].sum() > abs(w)
                 with np.errstate(invalid="ignore"):
-                    u_frac = (y * ct + r_ * tilts) / self._u_max(r_eff)
+                    u_frac = (y * ct + r_ * tilts) / umax
             except BevelRotorError:
                 too_far = True  # a pad film closes: beyond the equilibrium
             if too_far:
@@ -932,7 +1327,10 @@ class TiltingPadBearing:
         cached = getattr(self, "_last_equilibrium", None)
         # Reuse the statics when only the whirl frequency changes (frequency sweeps).
         if cached is None or cached[0] != key:
-            cached = (key, self.equilibrium(load, omega))
+            eq = self.equilibrium(load, omega)
+            # The pad coefficients at the converged point come with the solution.
+            _, tilts, k3, c3 = self._last_state
+            loaded = np.isfinite(tilts)
+            cached = (key, eq, k3[loaded], c3[loaded])
             self._last_equilibrium = cached
-        eq = cached[1]
-        return self._reduced(eq.x, eq.y, eq.tilts, omega, omega_w)
+        return self._condense(cached[2], cached[3], omega_w)
