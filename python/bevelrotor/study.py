@@ -194,10 +194,9 @@ def load_study(path, overrides=()) -> Study:
     st = raw.get("study")
     if not isinstance(st, dict):
         raise _err(path, "study", "missing: a study file needs a [study] table")
-    extra = sorted(set(raw) - {"study"})
-    if extra:
-        raise _err(path, extra[0], "unknown top-level key (a study file holds only [study]; its scenario is "
-                   "named by study.scenario)")
+    # Either a study file (only [study], naming its scenario) or a scenario that declares its
+    # own [study] (then study.scenario defaults to the file itself).
+    embedded = bool(set(raw) - {"study"})
     for k in st:
         if k not in _STUDY_KEYS:
             raise _err(path, f"study.{k}", f"unknown key; allowed: {', '.join(sorted(_STUDY_KEYS))}")
@@ -205,6 +204,8 @@ def load_study(path, overrides=()) -> Study:
     if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
         raise _err(path, "study.name", f"must be a word of letters, digits, _ . - (got {name!r})")
     base = st.get("scenario")
+    if base is None and embedded:
+        base = str(path.resolve())
 
     def scen(value, where):
         if value is None:

@@ -54,6 +54,8 @@ _SCHEMA = {
         "supports": ("array", "support"),
         "excitations": ("table", "excitations"),
         "analysis": ("table", "analysis"),
+        # A scenario may declare its own study; `bevelrotor study` validates that table.
+        "study": _V,
     },
     "material": {"E": _V, "G": _V, "density": _V},
     "rotor": {
