@@ -103,3 +103,19 @@ def test_steady_state_initial_condition_is_periodic(paper_oilfilm):
     z0 = np.r_[x0, 0.0, 1.0]  # s = sin, c = cos: s' = w c, c' = -w s
     zT = expm(Aa * (2 * np.pi / w)) @ z0
     assert np.abs(zT[:n] - x0).max() <= 1e-6 * np.abs(x0).max()
+
+
+@pytest.mark.parametrize("stop_node", [1, 4, 5])
+def test_rigid_mesh_force_equals_stiff_penalty_mesh_force(stop_node):
+    """The constraint force of a rigid mesh equals the spring force of a very stiff penalty mesh,
+    also when a gear DOF is rigidly held (its support reaction must not leak into the force)."""
+    ov = [f"supports.0.node={stop_node}"]
+    w = 2800 * RPM
+    F = []
+    for extra in ([], ["meshes.0.stiffness=1e13"]):
+        sc = load_scenario("scenarios/paper.toml", ov + extra)
+        model = RotorTrain(sc.train)
+        lm = from_scenario(sc, model, w)
+        H = np.asarray(to_control(lm)(1j * w))[:, 0]
+        F.append(abs(H[[p.name for p in lm.outputs].index("mesh1_force")]))
+    assert F[0] == pytest.approx(F[1], rel=1e-4)

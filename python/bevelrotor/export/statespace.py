@@ -101,12 +101,16 @@ def linear_model(model, speed: float, *, inputs, output_nodes, name: str = "Beve
         vf = np.zeros(model.n)
         vf[idx] = v
         if mesh.stiffness is None:
-            # r = M T qdd + (C+G) T qd + K T q - b u, with qdd = A[n:] x + B[n:] u.
+            # r = M T qdd + (C+G) T qd + K T q - b u, with qdd = A[n:] x + B[n:] u. At rigidly
+            # held DOFs r also carries the support reactions, so project on the free DOFs only
+            # (there r = v F exactly).
             MT = M @ T
             r_x = MT @ A[n:] + np.hstack([K @ T, (Cf + G) @ T])
             r_u = MT @ B[n:] - bfull
-            c = -(vf @ r_x) / (vf @ vf)
-            dd = -(vf @ r_u) / (vf @ vf)
+            vp = vf.copy()
+            vp[model.fixed_dofs] = 0.0
+            c = -(vp @ r_x) / (vp @ vp)
+            dd = -(vp @ r_u) / (vp @ vp)
         else:
             c = -np.r_[mesh.stiffness * (vf @ T), mesh.damping * (vf @ T)]
             dd = np.zeros(len(inputs))
