@@ -51,6 +51,9 @@ def test_set_override_changes_result_and_not_the_file(tmp_path):
     (["simulate", "nothere.fmu", "--speed", "2800", "--duration", "1", "--step", "0.1"], "nothere.fmu"),
     (["export", "scenarios/paper.toml", "--speed", "-5", "--fmu", "x.fmu"], "--speed"),
     (["critical"], "scenario"),
+    (["critical", "scenarios/paper.toml", "--order", "0"], "--order"),
+    (["critical", "scenarios/paper.toml", "--count", "-3"], "--count"),
+    (["stability", "scenarios/paper.toml", "--samples", "1"], "--samples"),
 ])
 def test_user_errors_are_one_line_exit_2(args, needle):
     r = run(*args)
@@ -76,3 +79,9 @@ def test_response_sweep_json_units_and_points():
     n1 = d["points"][0]["nodes"][0]
     assert n1["node"] == 1 and n1["axial_mm"] == 0.0  # rigid axial support at node 1
     assert n1["lateral_mm"] >= max(n1["x_mm"], n1["y_mm"]) - 1e-15
+
+
+def test_stability_of_an_undamped_model_says_neutral():
+    r = run("stability", "scenarios/paper.toml", "--json", check=True)
+    d = json.loads(r.stdout)
+    assert d["threshold_rpm"] is None and d["undamped"] is True and "neutrally stable" in d["summary"]

@@ -185,3 +185,27 @@ def test_orbit_major_semi_axis_equals_sampled_maximum_radius(node):
     assert amp["lateral"] > 1.01 * np.sqrt((abs(X) ** 2 + abs(Y) ** 2) / 2)
     assert amp["axial"] == abs(q[model.dof(node, "z")])
     assert amp["torsional"] == abs(q[model.dof(node, "theta")])
+
+
+def test_pad_whirl_choice_matters_only_off_the_pad_rotor_speed():
+    """Tilting pads condensed at the excitation frequency vs at their rotor's speed: identical
+    for an excitation synchronous with the pad rotor (unbalance on rotor 2, node 7; the plain
+    journals of rotor 1 are frequency independent), different for the gear-1 torque at
+    Omega1 = Omega2 / 3 seen by the rotor-2 pads."""
+    from bevelrotor import paper
+    from bevelrotor.analysis import harmonic
+    from bevelrotor.scenario import load_scenario
+    from bevelrotor.system import RotorTrain
+
+    sc = load_scenario("scenarios/paper_oilfilm.toml")
+    model = RotorTrain(sc.train)
+    w = 2800 * np.pi / 30
+    exc = harmonic.unbalance(model, 7, 600 * 1e-5, w)
+    a = harmonic.response(model, w, exc)
+    b = harmonic.response(model, w, exc, pad_whirl="excitation")
+    np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12 * np.abs(a).max())
+    exc = paper.excitation(model, sc, "torque", w)
+    a = harmonic.response(model, w, exc)
+    b = harmonic.response(model, w, exc, pad_whirl="excitation")
+    th = model.dof(1, "theta")
+    assert abs(abs(b[th]) / abs(a[th]) - 1) > 0.1

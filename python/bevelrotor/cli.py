@@ -143,6 +143,8 @@ def cmd_info(args):
 def cmd_modes(args):
     from bevelrotor.analysis.modal import GROUPS, modes
 
+    if args.count < 1:
+        raise BevelRotorError(f"--count {args.count}: must be >= 1")
     sc, model = _load(args)
     speed = _positive_speed(args.speed)
     md = modes(model, speed, shapes=True)
@@ -158,7 +160,7 @@ def cmd_modes(args):
                     "log_decrement": md.log_decrement[i] if np.isfinite(md.log_decrement[i]) else None,
                     "whirl": float(w), "shares": dict(zip(GROUPS, md.shares[i].tolist()))})
     data = {"speed_rpm": args.speed, "rigid_body_modes": md.n_rigid, "modes": out}
-    text = text_table(["#", "f (Hz)", "f (rpm)", "zeta", "log dec", "whirl", "lat x", "lat y", "axial", "tors"], rows,
+    text = text_table(["#", "f (Hz)", "f (cpm)", "zeta", "log dec", "whirl", "lat x", "lat y", "axial", "tors"], rows,
                       f"modes at {args.speed:g} rpm of rotor 1 ({md.n_rigid} rigid-body modes split off)")
     _emit(args, data, text)
 
@@ -166,6 +168,10 @@ def cmd_modes(args):
 def cmd_critical(args):
     from bevelrotor.analysis.critical import critical_speeds
 
+    if args.order < 1:
+        raise BevelRotorError(f"--order {args.order}: must be an integer >= 1")
+    if args.count is not None and args.count < 1:
+        raise BevelRotorError(f"--count {args.count}: must be >= 1")
     sc, model = _load(args)
     count = args.count or sc.analysis.get("critical_count") or 10
     top = None if args.max is None else _positive_speed(args.max, "--max")
@@ -205,6 +211,8 @@ def cmd_campbell(args):
 def cmd_stability(args):
     from bevelrotor.analysis.stability import threshold_speed
 
+    if args.samples < 2:
+        raise BevelRotorError(f"--samples {args.samples}: must be >= 2")
     sc, model = _load(args)
     rng = _range(args.range) if args.range else (sc.analysis.get("speed_range") or (100 * RPM, 30000 * RPM))
     pr = _progress(args, "stability", args.samples)
@@ -212,7 +220,8 @@ def cmd_stability(args):
     pr.close()
     data = {"threshold_rpm": th.rpm, "range_rpm": [rng[0] / RPM, rng[1] / RPM],
             "whirl_frequency_hz": None if th.whirl_frequency is None else th.whirl_frequency / (2 * np.pi),
-            "whirl_ratio": th.whirl_ratio, "unstable_at_start": th.unstable_at_start, "summary": th.describe()}
+            "whirl_ratio": th.whirl_ratio, "unstable_at_start": th.unstable_at_start, "undamped": th.undamped,
+            "summary": th.describe()}
     _emit(args, data, th.describe())
 
 
@@ -226,9 +235,10 @@ def cmd_response(args):
         raise BevelRotorError("response: give exactly one of --speed RPM or --speeds START:STOP:COUNT")
     speeds = np.array([_positive_speed(args.speed)]) if args.speed is not None else _speeds(args.speeds)
     pr = _progress(args, "response", len(speeds))
-    rows = harmonic.sweep(model, speeds, lambda s: excitation(model, sc, args.excitation, s), nodes, progress=pr)
+    rows = harmonic.sweep(model, speeds, lambda s: excitation(model, sc, args.excitation, s), nodes, progress=pr,
+                          pad_whirl=args.pad_whirl)
     pr.close()
-    data = {"excitation": args.excitation, "units": {"lateral": "mm", "axial": "mm", "torsional": "rad"},
+    data = {"excitation": args.excitation, "pad_whirl": args.pad_whirl, "units": {"lateral": "mm", "axial": "mm", "torsional": "rad"},
             "points": [{"speed_rpm": _rpm(s), "nodes": [
                 {"node": a["node"], "lateral_mm": a["lateral"] * 1e3, "x_mm": a["x"] * 1e3, "y_mm": a["y"] * 1e3,
                  "axial_mm": a["axial"] * 1e3, "torsional_rad": a["torsional"]} for a in r]}
@@ -340,6 +350,9 @@ def build_parser():
     sp.add_argument("--speed", type=float, help="rpm of rotor 1")
     sp.add_argument("--speeds", help="START:STOP:COUNT in rpm for a sweep")
     sp.add_argument("--plot", help="write a PNG/SVG figure")
+    sp.add_argument("--pad-whirl", choices=["synchronous", "excitation"], default="synchronous",
+                    help="tilting pads condensed at their rotor's speed (default, the paper's 8-coefficient "
+                         "model) or at the excitation frequency")
     sp.set_defaults(func=cmd_response)
     sp = sub.add_parser("paper", help="the paper's Tables 2-11, computed; with --out the full report")
     sp.add_argument("--json", action="store_true", help="print the tables as JSON")

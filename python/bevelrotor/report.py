@@ -258,6 +258,22 @@ def _support_text(spec):
         ": " + ", ".join(f"{k} = {v}" for k, v in p.items()) if p else "") + ")"
 
 
+def _pad_sensitivity_rows(model, sc):
+    """Tables 4-9 quantities at beta = 0, 2800 rpm, with both pad condensations."""
+    from bevelrotor.analysis import harmonic
+
+    w = OPERATING_RPM * RPM
+    rows = []
+    for kind in ("unbalance", "torque"):
+        exc = paper.excitation(model, sc, kind, w)
+        for how in harmonic.PAD_WHIRL:
+            amps = harmonic.amplitudes(model, harmonic.response(model, w, exc, pad_whirl=how), sc.analysis["outputs"])
+            label = "rotor's speed (tables)" if how == "synchronous" else "excitation frequency"
+            rows.append([kind, "lateral (mm)", label] + [a["lateral"] * 1e3 for a in amps])
+            rows.append([kind, "torsional (rad)", label] + [a["torsional"] for a in amps])
+    return rows
+
+
 def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 120, campbell_points: int = 91,
                  crosscheck: bool = True, crosscheck_masters=("fmpy", "libcosim", "rumoca"), progress=None,
                  command: str = "bevelrotor paper --out DIR") -> Report:
@@ -516,6 +532,14 @@ def write_report(out, *, tables=None, root=paper.SCENARIOS, sweep_points: int = 
     doc.h(2, "Section 4.1: influence of the spiral angle")
     for key in ("table2", "table3", "table4", "table5", "table6", "table7", "table8", "table9"):
         _paper_table(doc, key, tables[key])
+    doc.table("Table S7a. Sensitivity of Tables 4-9 (β = 0, 2800 rpm) to where the tilting pads are condensed",
+              ["excitation", "quantity", "pads condensed at", "bearing 1", "bearing 2", "bearing 3", "bearing 4"],
+              _pad_sensitivity_rows(m_o, sc_o),
+              note="The tables above use the paper's eight-coefficient model: every bearing's coefficients at its "
+              "own rotor's speed, the pads of bearings 3 and 4 condensed at rotor 2's speed (3 x rotor 1), the same "
+              "linear model as the eigenvalues and the exported FMU. Both excitations here run at rotor 1's speed; "
+              "condensing the massless pads at that frequency instead is the exact linear response of the pad model "
+              "(`bevelrotor response --pad-whirl excitation`).")
     doc.table("Table S7. The critical speeds of the Table 2 system (β = 0): whirl and kinetic-energy shares",
               ["#", "in Table 2", "speed (rpm)", "frequency (Hz)", "whirl", "lat x (%)", "lat y (%)", "axial (%)",
                "tors (%)", "dominant"], crit_rows,

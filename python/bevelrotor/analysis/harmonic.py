@@ -54,17 +54,29 @@ def torque(model, node, amplitude: float, order: int, speed: float) -> Excitatio
     return Excitation(Q, w)
 
 
-def dynamic_matrix(model, speed: float, omega: float):
-    # Bearing coefficients at the running speed (tilting pads condensed synchronously), as the
-    # paper's eight-coefficient model and as the eigenvalue analysis and the exported state
-    # space: one linear model, so time and frequency domain can be compared exactly.
-    red = model.reduced(speed)
+PAD_WHIRL = ("synchronous", "excitation")
+
+
+def dynamic_matrix(model, speed: float, omega: float, pad_whirl: str = "synchronous"):
+    """Z(w) = K - w^2 M + j w (C + G) on the reduced coordinates, and the reduced system.
+
+    ``pad_whirl="synchronous"`` (default): bearing coefficients at the running speed with the
+    tilting pads condensed at their own rotor's speed -- the paper's eight-coefficient model,
+    the same linear model as the eigenvalue analysis and the exported state space, so time and
+    frequency domain compare exactly. ``"excitation"``: the massless pads condensed at the
+    excitation frequency w itself, which is the exact linear response of the pad model to a
+    harmonic at w (it differs where w is far from the pad rotor's speed, e.g. the paper's
+    rotor-2 pads, whose rotor turns at 3x the excitation of Tables 4-9).
+    """
+    if pad_whirl not in PAD_WHIRL:
+        raise ValueError(f"pad_whirl must be one of {PAD_WHIRL}")
+    red = model.reduced(speed, whirl=omega if pad_whirl == "excitation" else None)
     return red.K - omega**2 * red.M + 1j * omega * (red.C + red.G), red
 
 
-def response(model, speed: float, exc: Excitation) -> np.ndarray:
+def response(model, speed: float, exc: Excitation, pad_whirl: str = "synchronous") -> np.ndarray:
     """Complex full-coordinate response q_c (n_full,) at rotor-1 speed ``speed`` [rad/s]."""
-    Z, red = dynamic_matrix(model, speed, exc.omega)
+    Z, red = dynamic_matrix(model, speed, exc.omega, pad_whirl)
     qr = linalg.solve(Z, red.T.T @ exc.Q)
     return red.T @ qr
 
@@ -108,11 +120,11 @@ def amplitudes(model, q: np.ndarray, nodes) -> list[dict]:
     return out
 
 
-def sweep(model, speeds, make_excitation, nodes, progress=None) -> list[list[dict]]:
+def sweep(model, speeds, make_excitation, nodes, progress=None, pad_whirl: str = "synchronous") -> list[list[dict]]:
     """Amplitudes at ``nodes`` for each speed; ``make_excitation(speed) -> Excitation``."""
     rows = []
     for i, s in enumerate(speeds):
-        rows.append(amplitudes(model, response(model, s, make_excitation(s)), nodes))
+        rows.append(amplitudes(model, response(model, s, make_excitation(s), pad_whirl), nodes))
         if progress:
             progress(i + 1, len(speeds))
     return rows

@@ -36,7 +36,8 @@ class Threshold:
     whirl_frequency : float or None
         Frequency of the mode going unstable at onset [rad/s].
     whirl_ratio : float or None
-        whirl_frequency / speed of the rotor it whirls most on ... reported against rotor 1.
+        whirl_frequency / rotor-1 speed at onset [-] (for a mode on rotor 2, divide by its
+        speed ratio to get the ratio to its own speed).
     unstable_at_start : bool
         True when already unstable at the lowest speed of the range.
     bracket : (float, float) or None
@@ -49,6 +50,7 @@ class Threshold:
     whirl_ratio: float | None = None
     unstable_at_start: bool = False
     bracket: tuple | None = None
+    undamped: bool = False  # every mode neutral (no damping anywhere in the model)
 
     @property
     def rpm(self):
@@ -59,6 +61,8 @@ class Threshold:
         if self.unstable_at_start:
             return f"unstable already at {lo:.0f} rpm"
         if self.speed is None:
+            if self.undamped:
+                return f"no damping in the model: neutrally stable (no growing mode) up to {hi:.0f} rpm"
             return f"stable up to {hi:.0f} rpm"
         return f"threshold {self.rpm:.1f} rpm (whirl {self.whirl_frequency / (2 * np.pi):.2f} Hz)"
 
@@ -79,7 +83,14 @@ def instability_index(model, speed: float) -> float:
 
 
 def threshold_speed(model, speed_range, samples: int = 60, xtol: float = 1e-2, progress=None) -> Threshold:
-    """Lowest speed in ``speed_range`` [rad/s] where the system turns unstable."""
+    """Lowest speed in ``speed_range`` [rad/s] where the system turns unstable.
+
+    The first grid cell whose end is unstable is refined; an instability that opens and closes
+    again inside one grid cell (between two samples) is not seen: raise ``samples`` to resolve
+    narrow unstable windows.
+    """
+    if samples < 2:
+        raise ValueError("samples must be >= 2")
     lo, hi = map(float, speed_range)
     grid = np.linspace(lo, hi, samples)
     f = lambda s: instability_index(model, s)
@@ -99,7 +110,9 @@ def threshold_speed(model, speed_range, samples: int = 60, xtol: float = 1e-2, p
             k = int(np.argmax(md.eigenvalues.real / np.maximum(np.abs(md.eigenvalues), 1e-300)))
             wf = float(abs(md.eigenvalues[k].imag))
             return Threshold(float(r), (lo, hi), wf, wf / r if r > 0 else None, False, (a, b))
-    return Threshold(None, (lo, hi))
+    lam = eigenvalues(model, hi)
+    undamped = bool(np.all(np.abs(lam.real) <= 1e-9 * np.abs(lam)))
+    return Threshold(None, (lo, hi), undamped=undamped)
 
 
 def stability_curve(model, speeds) -> np.ndarray:
