@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import itertools
 import json
-import math
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -67,28 +66,14 @@ _PARAM_KEYS = {"name", "keys", "values", "unit"}
 
 
 # ------------------------------------------------------------------ TOML values for --set
-_BARE = re.compile(r"^[A-Za-z0-9_-]+$")
-
-
 def toml_text(v) -> str:
     """One TOML value as text (the VALUE of a ``--set KEY=VALUE``)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(toml_text(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{k if _BARE.match(k) else json.dumps(k)} = {toml_text(x)}" for k, x in v.items()) + "}"
-    raise BevelRotorError(f"cannot write {type(v).__name__} {v!r} as a TOML value")
+    from bevelrotor.scenario.dump import toml_value
+
+    try:
+        return toml_value(v)
+    except TypeError:
+        raise BevelRotorError(f"cannot write {type(v).__name__} {v!r} as a TOML value") from None
 
 
 def _set_list(value, where) -> list:

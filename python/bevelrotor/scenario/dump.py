@@ -39,6 +39,9 @@ def _toml_value(v) -> str:
     raise TypeError(f"cannot write {type(v).__name__} as TOML")
 
 
+toml_value = _toml_value  # public: one TOML value as text (also the VALUE of --set KEY=VALUE)
+
+
 def _is_aot(v) -> bool:
     return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
