@@ -223,6 +223,14 @@ def _load(root, name, beta=0, extra=()):
     return sc, RotorTrain(sc.train)
 
 
+def _coefficients_4g(M):
+    """2x2 coefficients to 4 significant digits; entries below 1e-9 of the largest (the rounding
+    noise of the tilting pads' vanishing cross terms) shown as 0."""
+    M = np.asarray(M, dtype=float).ravel()
+    big = np.abs(M).max()
+    return [0.0 if abs(v) <= 1e-9 * big else float(f"{v:.4g}") for v in M]
+
+
 def _bearing_rows(model, speed):
     from bevelrotor.elements.supports import OilFilmBearing
 
@@ -232,8 +240,7 @@ def _bearing_rows(model, speed):
         K, C = s.coefficients(rs)
         st = s.static_state(rs)
         rows.append([i + 1, s.node, s.kind.replace("_", " "), speed / RPM, s.own_speed(rs) / RPM, s.load,
-                     st.get("eccentricity"), *[float(f"{v:.4g}") for v in np.asarray(K).ravel()],
-                     *[float(f"{v:.4g}") for v in np.asarray(C).ravel()]])
+                     st.get("eccentricity"), *_coefficients_4g(K), *_coefficients_4g(C)])
     return rows
 
 
