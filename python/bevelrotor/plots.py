@@ -27,7 +27,6 @@ import matplotlib
 matplotlib.use("Agg")  # noqa: E402  (before any other matplotlib import)
 import numpy as np  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
@@ -173,16 +172,23 @@ def campbell_figure(cb, path=None, *, critical=None, orders=(1,), fmax_hz=None, 
         if not ok.any() or np.nanmin(np.where(ok, f, np.inf)) > top:
             continue
         plotted.append(k)
-        segs, cols, styles = [], [], []
+        # Consecutive grid cells of the same colour and style are drawn as one polyline: a dash
+        # pattern restarts on every separate segment, so cell-by-cell dashes look solid on a
+        # fine speed grid.
+        runs = []  # [(colour, style, [i0, i1, ...])]
         for i in range(len(rpm) - 1):
             if not (ok[i] and ok[i + 1]):
                 continue
-            segs.append([(rpm[i], f[i]), (rpm[i + 1], f[i + 1])])
             g = group_shares((cb.shares[i, k] + cb.shares[i + 1, k]) / 2)
-            cols.append(COLORS[_GROUP_NAMES[int(np.argmax(g))]])
+            col = COLORS[_GROUP_NAMES[int(np.argmax(g))]]
             w = 0.5 * (cb.whirl[i, k] + cb.whirl[i + 1, k])
-            styles.append("solid" if w > WHIRL_TOL else ("dashed" if w < -WHIRL_TOL else "dotted"))
-        ax.add_collection(LineCollection(segs, colors=cols, linestyles=styles, linewidths=1.6))
+            sty = "solid" if w > WHIRL_TOL else ("dashed" if w < -WHIRL_TOL else "dotted")
+            if runs and runs[-1][0] == col and runs[-1][1] == sty and runs[-1][2][-1] == i:
+                runs[-1][2].append(i + 1)
+            else:
+                runs.append((col, sty, [i, i + 1]))
+        for col, sty, idx in runs:
+            ax.plot(rpm[idx], f[idx], color=col, ls=sty, lw=1.6)
     lines = []
     for N in orders:
         ax.plot(rpm, N * rpm / 60.0, color="0.35", lw=1.0, zorder=1)
