@@ -109,6 +109,17 @@ def check_positive(who, name, value):
     return v
 
 
+def set_film_data(obj, who, diameter, length, clearance_ratio, viscosity):
+    """Validate and store the film data shared by every bearing type (SI; see the class docs)."""
+    obj.diameter = check_positive(who, "diameter", diameter)
+    obj.length = check_positive(who, "length", length)
+    obj.clearance_ratio = check_positive(who, "clearance_ratio", clearance_ratio)
+    if obj.clearance_ratio >= 0.1:
+        # Thin-film (Reynolds) theory needs c << R.
+        raise BevelRotorError(f"{who}: clearance_ratio must be < 0.1 for a thin film (got {clearance_ratio!r})")
+    obj.viscosity = check_positive(who, "viscosity", viscosity)
+
+
 def check_finite(who, name, value):
     """Return ``float(value)`` or raise :class:`BevelRotorError` unless a finite real number."""
     try:
@@ -283,15 +294,7 @@ class PlainJournalBearing:
     """
 
     def __init__(self, diameter, length, clearance_ratio, viscosity):
-        self.diameter = check_positive(_WHO, "diameter", diameter)
-        self.length = check_positive(_WHO, "length", length)
-        self.clearance_ratio = check_positive(_WHO, "clearance_ratio", clearance_ratio)
-        if self.clearance_ratio >= 0.1:
-            # Thin-film (Reynolds) theory needs c << R.
-            raise BevelRotorError(
-                f"{_WHO}: clearance_ratio must be < 0.1 for a thin film (got {clearance_ratio!r})"
-            )
-        self.viscosity = check_positive(_WHO, "viscosity", viscosity)
+        set_film_data(self, _WHO, diameter, length, clearance_ratio, viscosity)
 
     def __repr__(self):
         return (

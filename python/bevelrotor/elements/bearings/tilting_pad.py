@@ -97,6 +97,7 @@ from bevelrotor.elements.bearings.journal import (
     check_positive,
     composite_gauss,
     positive_film_arcs,
+    set_film_data,
 )
 
 __all__ = ["TiltingPadBearing", "TiltingPadEquilibrium"]
@@ -205,14 +206,7 @@ class TiltingPadBearing:
         preload=0.0,
         load_on_pad=False,
     ):
-        self.diameter = check_positive(_WHO, "diameter", diameter)
-        self.length = check_positive(_WHO, "length", length)
-        self.clearance_ratio = check_positive(_WHO, "clearance_ratio", clearance_ratio)
-        if self.clearance_ratio >= 0.1:
-            raise BevelRotorError(
-                f"{_WHO}: clearance_ratio must be < 0.1 for a thin film (got {clearance_ratio!r})"
-            )
-        self.viscosity = check_positive(_WHO, "viscosity", viscosity)
+        set_film_data(self, _WHO, diameter, length, clearance_ratio, viscosity)
         if isinstance(pads, bool) or not isinstance(pads, (int, np.integer)) or pads < 2:
             raise BevelRotorError(f"{_WHO}: pads must be an integer >= 2 (got {pads!r})")
         self.pads = int(pads)
