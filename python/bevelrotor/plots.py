@@ -438,6 +438,24 @@ def stability_figure(speeds, curves, path=None, *, thresholds=None, title=None, 
     return _result("stability", fig, data, path, formats)
 
 
+def _annotated_heatmap(fig, ax, grid, xticklabels, yticklabels, xlabel, ylabel, cbar_label, cell_text):
+    """imshow of ``grid`` (rows = y) with a colour bar and every cell's value written in it."""
+    im = ax.imshow(grid, cmap="viridis", origin="lower", aspect="auto")
+    fig.colorbar(im, ax=ax).set_label(cbar_label)
+    ax.set_xticks(range(len(xticklabels)), xticklabels)
+    ax.set_yticks(range(len(yticklabels)), yticklabels)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    finite = grid[np.isfinite(grid)]
+    lo, hi = (finite.min(), finite.max()) if finite.size else (0.0, 0.0)
+    for i in range(grid.shape[0]):
+        for j in range(grid.shape[1]):
+            v = grid[i, j]
+            bright = not np.isnan(v) and hi > lo and (v - lo) / (hi - lo) > 0.6
+            ax.text(j, i, cell_text(v), ha="center", va="center", fontsize=10,
+                    color="black" if bright else "white")
+
+
 def threshold_map_figure(table, path=None, *, lower_bound_rpm=None, upper_bound_rpm=None, title=None,
                          row_label="k_t (N m/rad)", col_label="k_a (N/m)", formats=None) -> FigureResult:
     """Heat map of threshold speeds [rpm] over a grid (the paper's Table 11).
@@ -452,26 +470,17 @@ def threshold_map_figure(table, path=None, *, lower_bound_rpm=None, upper_bound_
     vals = np.array([[np.nan if v is None else float(v) for v in r] for r in table["values"]])
     fig = _figure("threshold_map")
     ax = fig.add_subplot()
-    im = ax.imshow(vals, cmap="viridis", origin="lower", aspect="auto")
-    cb = fig.colorbar(im, ax=ax)
-    cb.set_label("threshold speed (rpm of rotor 1)")
     fmtv = lambda v: f"{v:.4g}" if isinstance(v, (int, float)) else str(v)  # noqa: E731
-    ax.set_xticks(range(len(cols)), [fmtv(c) for c in cols])
-    ax.set_yticks(range(len(rows)), [fmtv(r) for r in rows])
-    ax.set_xlabel(col_label)
-    ax.set_ylabel(row_label)
-    lo, hi = np.nanmin(vals), np.nanmax(vals)
-    for i in range(vals.shape[0]):
-        for j in range(vals.shape[1]):
-            v = vals[i, j]
-            if np.isnan(v):
-                txt = "stable" + (f"\n< {upper_bound_rpm:.0f}" if upper_bound_rpm else "")
-            elif lower_bound_rpm is not None and v <= lower_bound_rpm * (1 + 1e-9):
-                txt = f"unstable\nat {v:.0f}"
-            else:
-                txt = f"{v:.0f}"
-            bright = not np.isnan(v) and hi > lo and (v - lo) / (hi - lo) > 0.6
-            ax.text(j, i, txt, ha="center", va="center", fontsize=10, color="black" if bright else "white")
+
+    def cell(v):
+        if np.isnan(v):
+            return "stable" + (f"\n< {upper_bound_rpm:.0f}" if upper_bound_rpm else "")
+        if lower_bound_rpm is not None and v <= lower_bound_rpm * (1 + 1e-9):
+            return f"unstable\nat {v:.0f}"
+        return f"{v:.0f}"
+
+    _annotated_heatmap(fig, ax, vals, [fmtv(c) for c in cols], [fmtv(r) for r in rows], col_label, row_label,
+                       "threshold speed (rpm of rotor 1)", cell)
     ax.set_title(title or "Stability threshold speed (rpm)")
     data = {"rows": list(rows), "cols": list(cols), "values": vals}
     return _result("threshold_map", fig, data, path, formats)
@@ -614,19 +623,8 @@ def study_figure(points, param_names, columns, path=None, *, title=None, ylabel=
             if v is not None:
                 grid[x_vals.index(p[p1]), c_vals.index(p[p2])] = float(v)
         ax = fig.add_subplot()
-        im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
-        fig.colorbar(im, ax=ax).set_label(ylabel or columns[0])
-        ax.set_xticks(range(len(c_vals)), [_label(v) for v in c_vals])
-        ax.set_yticks(range(len(x_vals)), [_label(v) for v in x_vals])
-        ax.set_xlabel(p2)
-        ax.set_ylabel(p1)
-        lo, hi = np.nanmin(grid), np.nanmax(grid)
-        for i in range(grid.shape[0]):
-            for j in range(grid.shape[1]):
-                v = grid[i, j]
-                bright = not np.isnan(v) and hi > lo and (v - lo) / (hi - lo) > 0.6
-                ax.text(j, i, "-" if np.isnan(v) else f"{v:.4g}", ha="center", va="center",
-                        color="black" if bright else "white", fontsize=10)
+        _annotated_heatmap(fig, ax, grid, [_label(v) for v in c_vals], [_label(v) for v in x_vals], p2, p1,
+                           ylabel or columns[0], lambda v: "-" if np.isnan(v) else f"{v:.4g}")
         data["grid"] = grid
     else:
         groups = [None] if len(param_names) < 2 else sorted({p[param_names[1]] for p in points}, key=_sort_key)
