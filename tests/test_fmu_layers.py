@@ -14,7 +14,7 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "fmu_build" / "src"
 # layer of each unit, top first; a unit may use units of a strictly lower layer only
-LAYERS = {"fmi2_glue": 4, "fmi3_glue": 4, "br_model": 3, "br_sched": 2, "br_instance": 1, "br_linalg": 0}
+LAYERS = {"fmi2_glue": 4, "fmi3_glue": 4, "br_model": 3, "br_sched": 2, "br_mesh": 2, "br_instance": 1, "br_linalg": 0}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(br_\w+)\.h"', re.MULTILINE)
 DECL = re.compile(r"^BR_INTERNAL\s+[\w\s\*]+?\b(br_\w+)\s*\(", re.MULTILINE)
 

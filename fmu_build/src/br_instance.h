@@ -7,7 +7,8 @@
  *        |
  *     br_model.c (br_model.h)     LTI core: equations, exact CS step, FMU state, shared checks;
  *        |                        calls the scheduled core through br_sched.h under MODEL_SCHED
- *     br_sched.c (br_sched.h)     speed-scheduled (run-up) core: A(omega), unbalance, CS tables
+ *     br_sched.c (br_sched.h)     speed-scheduled (run-up) core: A(omega), unbalance, CS tables;
+ *     br_mesh.c (br_mesh.h)       or the periodic gear mesh of a fixed-speed model (same layer)
  *        |
  *     br_instance.c (this header) BrModel, modes, br_fail
  *        |
@@ -96,6 +97,7 @@ typedef struct {
     double *z;        /* [x; u; s1; s2; du] */
     double *xn;
     void *sched;      /* speed-scheduled model data (br_sched.c), NULL for a fixed-speed model */
+    void *mesh;       /* periodic-mesh Co-Simulation buffers (br_mesh.c), NULL without one */
     char msg[512];    /* reason of the last failure, or the trace line of a recomputation */
 } BrModel;
 

@@ -26,6 +26,12 @@
 #if MODEL_SCHED
 #include "br_sched.h" /* speed-scheduled model: the hooks below under "#if MODEL_SCHED" */
 #endif
+#ifndef MODEL_MESH
+#define MODEL_MESH 0
+#endif
+#if MODEL_MESH
+#include "br_mesh.h" /* periodic gear mesh: the hooks below under "#if MODEL_MESH" */
+#endif
 
 /* ------------------------------------------------------------------------- */
 /* compile-time consistency of the generated header                          */
@@ -143,6 +149,9 @@ int br_model_create(BrModel *m, br_calloc_fn alloc_fn, br_free_fn free_fn, const
         }
         for (i = 0; i < NU; ++i) m->Maug[(NX + i) * N + NX + NU + NS + i] = 1.0;
     }
+#if MODEL_MESH
+    if (br_mesh_create(m)) return 1;
+#endif
     br_model_reset(m);
     return 0;
 }
@@ -164,6 +173,9 @@ void br_model_destroy(BrModel *m)
 {
 #if MODEL_SCHED
     br_sched_destroy(m);
+#endif
+#if MODEL_MESH
+    br_mesh_destroy(m);
 #endif
     release(m, m->x);
     release(m, m->u);
@@ -369,6 +381,9 @@ double br_output(const BrModel *m, size_t i)
     for (j = 0; j < NU; ++j) {
         if (MODEL_D[i * NU + j] != 0.0) s += MODEL_D[i * NU + j] * br_u_eff(m, j);
     }
+#if MODEL_MESH
+    s += br_mesh_output(m, i);
+#endif
     return s;
 }
 
@@ -380,6 +395,13 @@ double br_derivative(const BrModel *m, size_t i)
     if (1) {
         double dx[MODEL_NX];
         br_sched_derivatives(m, dx);
+        return dx[i];
+    }
+#endif
+#if MODEL_MESH
+    if (1) {
+        double dx[MODEL_NX];
+        br_derivatives(m, dx);
         return dx[i];
     }
 #endif
@@ -407,6 +429,9 @@ void br_derivatives(const BrModel *m, double *dx)
         for (j = 0; j < NU; ++j) s += MODEL_B[i * NU + j] * ue[j];
         dx[i] = s;
     }
+#if MODEL_MESH
+    br_mesh_add_derivatives(m, dx);
+#endif
 }
 
 void br_nominals(double *nominals)
@@ -759,6 +784,11 @@ int br_do_step(BrModel *m, const char *fn, double tc, double h, int *recomputed)
     m->time = tc + h;
     return 0;
 #endif
+#if MODEL_MESH
+    if (br_mesh_do_step(m, fn, tc, h)) return 1;
+    m->time = tc + h;
+    return 0;
+#endif
     if (update_transition(m, fn, h, recomputed)) return 1;
 
     for (i = 0; i < NX; ++i) m->z[i] = m->x[i];
@@ -821,8 +851,12 @@ int br_directional_derivative(BrModel *m, const char *fn, const unsigned *unknow
         for (k = 0; k < nKnown; ++k) {
             const size_t col = MODEL_VR_INDEX[knowns[k]];
             double jac;
-            if (MODEL_VR_KIND[knowns[k]] == BR_VR_STATE)
+            if (MODEL_VR_KIND[knowns[k]] == BR_VR_STATE) {
                 jac = der ? MODEL_A[r * NX + col] : MODEL_C[r * NX + col];
+#if MODEL_MESH
+                jac += br_mesh_jacobian(m, r, col, der);
+#endif
+            }
             else
                 jac = der ? MODEL_B[r * NU + col] : MODEL_D[r * NU + col];
             s += jac * seed[k];

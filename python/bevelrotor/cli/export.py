@@ -43,11 +43,13 @@ def _speed(v, what="--speed"):
 
 def export_model(args, sc, model, speed):
     """The model to export (full or reduced) and a summary of what it is (for the CLI)."""
-    from bevelrotor.export import reduce
+    from bevelrotor.export import mesh_fmu, reduce
     from bevelrotor.export.statespace import from_scenario
 
-    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None)
     fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
+    ms, mf = getattr(args, "mesh_steps", None), {"modelica": args.modelica, "ssp": getattr(args, "ssp", None)}
+    pk = {"periodic": mesh_fmu.fmu_carries_mesh(model, fc, **mf, mesh_steps=ms), "mesh_steps": ms}
+    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None, **pk)
     info = {"states_full": lm.nx}
     if fc is not None:
         full = lm
@@ -488,6 +490,7 @@ def register(sub):
         action="store_true",
         help="speed-scheduled run-up FMU: rotor-1 speed as an input over --from..--to rpm",
     )
+    sp.add_argument("--mesh-steps", type=int, metavar="N", help="periodic mesh: CS sub-steps per mesh period (2048)")
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(

@@ -181,6 +181,9 @@ class LinearModel:
     schedule : object, optional
         A speed-scheduled model's tables (:class:`bevelrotor.export.scheduled.Schedule`); then
         A, B are those at the lowest grid speed and the FMU evaluates A(omega) (FMU export only).
+    mesh : object, optional
+        A periodic gear mesh (:class:`bevelrotor.export.mesh_fmu.MeshTable`): A holds its mean
+        stiffness, the FMU adds the time-varying force (FMU export only).
     """
 
     name: str
@@ -202,6 +205,7 @@ class LinearModel:
     parameters: tuple[Constant, ...] = ()
     input_start: np.ndarray | None = None
     schedule: object | None = None
+    mesh: object | None = None
 
     def __post_init__(self):
         self.A = np.array(self.A, dtype=float, ndmin=2)

@@ -49,7 +49,11 @@ C_UNITS = {v: (f"fmi{v}_glue.c", "br_model.c", "br_instance.c", "br_linalg.c") f
 
 def c_units(model: LinearModel, fmi_version: int) -> tuple:
     """Translation units of ``model``'s FMU: :data:`C_UNITS`, plus ``br_sched.c`` if scheduled."""
-    return C_UNITS[fmi_version] + (("br_sched.c",) if model.schedule is not None else ())
+    return (
+        C_UNITS[fmi_version]
+        + (("br_sched.c",) if model.schedule is not None else ())
+        + (("br_mesh.c",) if getattr(model, "mesh", None) is not None else ())
+    )
 
 
 #: value-reference kinds as written into model_data.h (the C code only uses the BR_VR_* macros)
@@ -328,10 +332,28 @@ def _structure_dependencies(model: LinearModel, by_kind: dict, key: str, time_re
             "dependenciesKind": " ".join(kind for _, kind in refs),
         }
 
+    mesh = getattr(model, "mesh", None)
+
+    def mesh_deps(d: dict, col: float) -> dict:
+        """A periodic mesh's term col s(t, x): its states (and time) enter time-varyingly."""
+        if mesh is None or col == 0:
+            return d
+        refs = dict(zip(d["dependencies"].split(), d["dependenciesKind"].split()))
+        for j in np.flatnonzero(mesh.c):
+            refs[str(by_kind["state"][j][key])] = "dependent"
+        if time_ref is not None:
+            refs[str(time_ref)] = "dependent"
+        keys = sorted(refs, key=int)
+        return {"dependencies": " ".join(keys), "dependenciesKind": " ".join(refs[r] for r in keys)}
+
     out_deps = {i: deps(model.C[i], model.D[i]) for i in range(model.ny)}
+    if mesh is not None:
+        out_deps = {i: mesh_deps(d, mesh.ym[i]) for i, d in out_deps.items()}
     if model.schedule is not None:
         return out_deps, model.schedule.derivative_dependencies(model, by_kind, key)
     der_deps = {i: deps(model.A[i], model.B[i]) for i in range(model.nx)}
+    if mesh is not None:
+        der_deps = {i: mesh_deps(d, mesh.b[i]) for i, d in der_deps.items()}
     return out_deps, der_deps
 
 

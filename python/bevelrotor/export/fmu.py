@@ -171,8 +171,13 @@ def _c_array(ctype: str, name: str, values: list[str], per_line: int = 4, commen
 
 
 def _sources(model: LinearModel, fmi_version: int) -> tuple:
-    """The hand-written sources of ``model``'s FMU (a scheduled model adds ``br_sched.[ch]``)."""
-    return GLUE_SOURCES[fmi_version] + (("br_sched.c", "br_sched.h") if model.schedule is not None else ())
+    """The hand-written sources of ``model``'s FMU (a scheduled model adds ``br_sched.[ch]``, a
+    periodic mesh ``br_mesh.[ch]``)."""
+    return (
+        GLUE_SOURCES[fmi_version]
+        + (("br_sched.c", "br_sched.h") if model.schedule is not None else ())
+        + (("br_mesh.c", "br_mesh.h") if getattr(model, "mesh", None) is not None else ())
+    )
 
 
 def _glue_digest(fmi_version: int, model: LinearModel | None = None) -> str:
@@ -226,6 +231,8 @@ def model_guid(model: LinearModel, fmi_version: int = 2) -> str:
         content["parameters"] = [[c.name, float(c.value).hex(), c.unit, c.description] for c in model.parameters]
         content["input_start"] = hx(model.input_start)
         content["schedule"] = None if model.schedule is None else model.schedule.digest()
+    if getattr(model, "mesh", None) is not None:
+        content["mesh"] = model.mesh.digest()
     digest = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()
     return "{%s-%s-%s-%s-%s}" % (digest[:8], digest[8:12], digest[12:16], digest[16:20], digest[20:32])  # noqa: UP031 (the braces of a GUID)
 
@@ -289,6 +296,10 @@ def render_model_data_header(model: LinearModel, guid: str | None = None, fmi_ve
         lines += model.schedule.header_lines(model, guid)
     else:
         lines += ["#define MODEL_SCHED 0", ""]
+    if getattr(model, "mesh", None) is not None:
+        lines += model.mesh.header_lines()
+    else:
+        lines += ["#define MODEL_MESH 0", ""]
     for k, v in VR_KINDS.items():
         lines.append(f"#define BR_VR_{k.upper()} {v}")
     lines += [

@@ -165,25 +165,38 @@ def speed_tag(rpm: float) -> str:
     return txt.replace(".", "p").replace("-", "m") + "rpm"
 
 
-def from_scenario(sc, model, speed: float, name: str | None = None, *, inputs=None, outputs=None) -> LinearModel:
+def from_scenario(
+    sc,
+    model,
+    speed: float,
+    name: str | None = None,
+    *,
+    inputs=None,
+    outputs=None,
+    periodic: bool = False,
+    mesh_steps=None,
+) -> LinearModel:
     """The exported model with the scenario's ports (``[export]`` table or the defaults).
 
     Carries the operating point (name ``BevelRotor_<scenario>_<speed>rpm[_<torque>Nm]``, read-only
     ``speed_rpm`` and every rotor's speed), the rigid-body modes in its description, the
     built-in eq. (18) source on the torque excitation port (amplitude M0, frequency n Omega_i),
     per-state nominals and a DefaultExperiment (see :mod:`bevelrotor.export.operating`).
-    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's.
+    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's. ``periodic``:
+    carry a ``[meshes.periodic]`` mesh as :attr:`LinearModel.mesh` (the FMU only,
+    :mod:`bevelrotor.export.mesh_fmu`; ``mesh_steps`` its Co-Simulation sub-steps per mesh period);
+    else such a mesh is refused.
     """
     from bevelrotor.export import operating, ports, rigid
     from bevelrotor.export.limits import check_export_size
 
     for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None:  # issue 18: no periodic mesh in the FMU yet
+        if getattr(m, "periodic", None) is not None and not periodic:  # the FMU only (mesh_fmu)
             from bevelrotor import BevelRotorError
 
             raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: the exported model (FMU, SSP, "
-                "Modelica, state space) has no periodic mesh (not implemented): remove the "
+                f"{model.locate(('meshes', i, 'periodic'))}: only the FMU (export --fmu) carries a "
+                "periodic mesh (not the SSP, Modelica or state-space exports): remove the "
                 "[meshes.periodic] table to export the mean mesh stiffness, or integrate the "
                 "periodic mesh with simulate --master newmark"
             )
@@ -206,7 +219,19 @@ def from_scenario(sc, model, speed: float, name: str | None = None, *, inputs=No
     )
     # rigid-body modes as exact integrators (no round-off eigenvalues at +1e-4 1/s)
     lm = rigid.deflate(lm, model, speed)
-    return operating.finish(sc, model, speed, lm)
+    lm = operating.finish(sc, model, speed, lm)
+    if periodic and any(getattr(m, "periodic", None) is not None for m, _ in model.meshes):
+        from bevelrotor.export import mesh_fmu
+
+        kw = {} if mesh_steps is None else {"steps_per_period": mesh_steps}
+        lm.mesh = mesh_fmu.mesh_table(lm, model, speed, ins, outs, **kw)
+        lm.constants = lm.constants + mesh_fmu.mesh_constants(lm.mesh)
+        lm.description += (
+            f". Periodic mesh {lm.mesh.mesh_index + 1}: k(tau), e(tau) at tau = {lm.mesh.omega_m:.6g} t "
+            f"(Co-Simulation: trapezoidal = Newmark average acceleration, sub-step <= {lm.mesh.max_step:.6g} s)"
+        )
+        lm.validate()
+    return lm
 
 
 def to_control(lm: LinearModel):
