@@ -30,7 +30,8 @@ typedef char br_check_mesh_k[(sizeof(MODEL_MESH_K) / sizeof(double) >= 2u * (MOD
 typedef struct {
     double h;   /* sub-step the factors are for (0: none yet) */
     double *S;  /* NX x NX work: I - h/2 A, overwritten by its factors */
-    double *Q;  /* NX x NC: [P | G | z] */
+    double *Q;  /* NX x NC: [(I - h/2 A)^-1 | unused | z = (I - h/2 A)^-1 b] */
+    double *r;  /* NX */
     double *y;  /* NX */
     double *ue; /* NU: u0 + u1 */
 } BrMesh;
@@ -48,8 +49,9 @@ int br_mesh_create(BrModel *m)
     w->S = (double *)m->calloc_fn(mx * mx + 1u, sizeof(double));
     w->Q = (double *)m->calloc_fn(mx * NC + 1u, sizeof(double));
     w->y = (double *)m->calloc_fn(mx + 1u, sizeof(double));
+    w->r = (double *)m->calloc_fn(mx + 1u, sizeof(double));
     w->ue = (double *)m->calloc_fn(mu + 1u, sizeof(double));
-    return (!w->S || !w->Q || !w->y || !w->ue) ? 1 : 0;
+    return (!w->S || !w->Q || !w->y || !w->r || !w->ue) ? 1 : 0;
 }
 
 void br_mesh_destroy(BrModel *m)
@@ -59,6 +61,7 @@ void br_mesh_destroy(BrModel *m)
     if (w->S) m->free_fn(w->S);
     if (w->Q) m->free_fn(w->Q);
     if (w->y) m->free_fn(w->y);
+    if (w->r) m->free_fn(w->r);
     if (w->ue) m->free_fn(w->ue);
     m->free_fn(w);
     m->mesh = NULL;
@@ -134,9 +137,9 @@ static int factor(BrModel *m, const char *fn, double hs)
         for (j = 0; j < mx; ++j) {
             const double aij = MODEL_A[i * mx + j];
             w->S[i * mx + j] = (i == j ? 1.0 : 0.0) - a * aij;
-            w->Q[i * NC + j] = (i == j ? 1.0 : 0.0) + a * aij;
+            w->Q[i * NC + j] = i == j ? 1.0 : 0.0;
         }
-        for (j = 0; j < mu; ++j) w->Q[i * NC + mx + j] = a * MODEL_B[i * mu + j];
+        for (j = 0; j < mu; ++j) w->Q[i * NC + mx + j] = 0.0;
         w->Q[i * NC + mx + mu] = MODEL_MESH_B[i];
     }
     if (br_solve_n(mx, w->S, NC, w->Q, BR_MESH_RTOL) != 0) {
@@ -167,7 +170,7 @@ int br_mesh_do_step(BrModel *m, const char *fn, double tc, double h)
     BrMesh *w = MS(m);
     const double r = h / MODEL_MESH_MAX_STEP;
     size_t n, k, i, j;
-    double hs;
+    double hs, cz = 0.0;
     if (!w) return br_fail(m, "%s: no mesh buffers (not a Co-Simulation instance)", fn);
     if (!(r < 1e9))
         return br_fail(m, "%s: communicationStepSize = %g s is more than 1e9 mesh sub-steps of %g s", fn, h,
@@ -179,27 +182,34 @@ int br_mesh_do_step(BrModel *m, const char *fn, double tc, double h)
     if (w->h == 0.0 || dabs(hs - w->h) > 1e-12 * hs) {
         if (factor(m, fn, hs)) return 1;
     }
+    for (j = 0; j < mx; ++j) cz += MODEL_MESH_C[j] * w->Q[j * NC + mx + mu];
     for (k = 0; k < n; ++k) {
         const double t0 = tc + (double)k * hs, t1 = (k + 1 == n) ? tc + h : tc + (double)(k + 1) * hs;
         const double a = 0.5 * w->h;
-        double dk1, e1, s0, cy, cz, f;
-        s0 = br_mesh_force(t0, m->x);
+        double dk0, e0, dk1, e1, cx, cy, f;
+        series(t0, &dk0, &e0);
         series(t1, &dk1, &e1);
         inputs_at(m, tc, t0, w->ue, 0);
         inputs_at(m, tc, t1, w->ue, 1);
-        f = a * (s0 + (MODEL_MESH_K[0] + dk1) * e1);
+        cx = cdot(m->x);
+        /* r = 2 A x0 + B (u0 + u1) + b (-(dk0 + dk1) c.x0 + k0 e0 + k1 e1); the increment form
+         * (I - a A(t1)) (x1 - x0) = a r keeps the round-off of the update relative to x1 - x0 */
+        f = -(dk0 + dk1) * cx + (MODEL_MESH_K[0] + dk0) * e0 + (MODEL_MESH_K[0] + dk1) * e1;
+        for (i = 0; i < mx; ++i) {
+            double s = 0.0;
+            for (j = 0; j < mx; ++j) s += MODEL_A[i * mx + j] * m->x[j];
+            for (j = 0; j < mu; ++j) s += 0.5 * MODEL_B[i * mu + j] * w->ue[j];
+            w->r[i] = 2.0 * s + f * MODEL_MESH_B[i];
+        }
         for (i = 0; i < mx; ++i) {
             const double *q = w->Q + i * NC;
             double s = 0.0;
-            for (j = 0; j < mx; ++j) s += q[j] * m->x[j];
-            for (j = 0; j < mu; ++j) s += q[mx + j] * w->ue[j];
-            w->y[i] = s + f * q[mx + mu];
+            for (j = 0; j < mx; ++j) s += q[j] * w->r[j];
+            w->y[i] = a * s;
         }
         cy = cdot(w->y);
-        cz = 0.0;
-        for (j = 0; j < mx; ++j) cz += MODEL_MESH_C[j] * w->Q[j * NC + mx + mu];
         f = a * dk1 * cy / (1.0 + a * dk1 * cz);
-        for (i = 0; i < mx; ++i) m->x[i] = w->y[i] - f * w->Q[i * NC + mx + mu];
+        for (i = 0; i < mx; ++i) m->x[i] += w->y[i] - f * w->Q[i * NC + mx + mu];
         if (!br_all_finite(mx, m->x))
             return br_fail(m, "%s: state became non-finite at t = %.17g", fn, t1);
     }
