@@ -123,3 +123,88 @@ def test_zero_variation_model_exchange_is_todays_fmu(tmp_path):
     tb, yb = _fmu_run(b, lm0, 0.004, 2e-5, **kw)
     assert np.array_equal(ta, tb)
     assert _worst(ya, yb) <= 1e-12
+
+
+def test_model_exchange_cvode_matches_co_simulation(tmp_path):
+    """ME (the exact derivative with k(t), e(t); CVode rtol 1e-10) vs CS: the gap is the CS step's
+    h^2 error (4x smaller per halved sub-step), below 1e-3 of the peak at 256 steps per period."""
+    sc, model = _load("mathieu_mesh.toml", [MATHIEU_STE])
+    speed = 4500 * RPM
+    errs = []
+    for n in (128, 256):
+        lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=n)
+        f = build_fmu(lm, tmp_path / f"m{n}.fmu")
+        dt = 8 * 2 * np.pi / lm.mesh.omega_m / 128
+        stop = 20 * 128 * dt / 8
+        _, ycs = _fmu_run(f, lm, stop, dt)
+        _, yme = _fmu_run(f, lm, stop, dt, fmi_type="ModelExchange", relative_tolerance=1e-10)
+        errs.append(_worst(ycs, yme))
+    assert errs[1] < 1e-3
+    assert errs[0] / errs[1] == pytest.approx(4.0, rel=0.15)
+
+
+def test_mathieu_inside_the_tongue_grows_at_the_floquet_rate(tmp_path):
+    sc, model = _load("mathieu_mesh.toml")  # no STE: the free motion from a start twist
+    speed = 500 * 1.004  # rad/s: inside the first tongue (omega_m = 2 omega0 at 500 rad/s)
+    lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=512)
+    f = build_fmu(lm, tmp_path / "m.fmu")
+    T = 2 * np.pi / lm.mesh.omega_m
+    periods = 200
+    _, y = _fmu_run(f, lm, periods * T, T, start_values={lm.state_names[0]: 1e-6})
+    theta = np.abs(y[:, [p.name for p in lm.outputs].index("ng2_theta")])
+    k = np.arange(periods // 2, periods + 1)  # the forced part and 1/mu have died out
+    rate = np.polyfit(k * T, np.log(theta[k]), 1)[0]
+    pm = mp.single_periodic_mesh(model)
+    floq = mesh_floquet.multipliers(model, speed, pm, 2048)
+    assert floq.unstable and theta[-1] > 300 * theta[0]  # |mu|^200 = 1600 (less the 1/mu part)
+    print("growth", rate, floq.growth_rate, rate / floq.growth_rate - 1)
+    assert rate == pytest.approx(floq.growth_rate, rel=1e-3)
+
+
+def _cli(*args):
+    import subprocess
+    import sys
+
+    env = {"PYTHONPATH": str(ROOT / "python"), "PATH": "/usr/bin:/bin"}
+    return subprocess.run([sys.executable, "-m", "bevelrotor.cli", *args], capture_output=True, text=True, env=env)
+
+
+def test_cli_export_fmu_with_a_periodic_mesh(tmp_path):
+    out = tmp_path / "m.fmu"
+    r = _cli("export", str(ROOT / "scenarios/mathieu_mesh.toml"), "--speed", "4500", "--fmu", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    import json
+
+    done = json.loads(r.stdout)
+    assert done["parameters"]["mesh_max_step"] == pytest.approx(
+        2 * np.pi / done["parameters"]["mesh1_frequency"] / 2048
+    )
+    names = fmpy.read_model_description(str(out)).modelVariables
+    assert {"mesh1_frequency", "mesh_max_step"} <= {v.name for v in names}
+
+
+@pytest.mark.parametrize(
+    "extra, sets, says",
+    [
+        (["--modelica", "M"], (), ("--modelica:", "meshes[0].periodic: only the FMU")),
+        (["--ssp", "m.ssp"], (), ("--ssp:", "meshes[0].periodic: only the FMU")),
+        (["--max-frequency", "2000"], (), "--max-frequency 2000"),
+        (["--mesh-steps", "1"], (), "--mesh-steps 1"),
+        (["--scheduled", "--from", "1000", "--to", "2000"], (), "periodic"),
+        ([], ["meshes.0.periodic.backlash=1e-5"], "backlash"),
+        ([], ['meshes.0.periodic={stiffness_variation="table", table=[1.1, 0.9, 1.0, 1.05]}'], "not periodic"),
+    ],
+)
+def test_refusals_are_one_line_errors(tmp_path, extra, sets, says):
+    path = "paper_mesh.toml" if "--scheduled" in extra else "mathieu_mesh.toml"  # the run-up needs an unbalance
+    args = ["export", str(ROOT / "scenarios" / path), "--fmu", str(tmp_path / "m.fmu")]
+    if "--scheduled" not in extra:
+        args += ["--speed", "4500"]
+    for s in sets:
+        args += ["--set", s]
+    r = _cli(*args, *[str(tmp_path / e) if e in ("M", "m.ssp") else e for e in extra])
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    says = (says,) if isinstance(says, str) else says
+    assert len(lines) == 1 and all(s in lines[0] for s in says), r.stderr
+    assert not (tmp_path / "m.fmu").exists()

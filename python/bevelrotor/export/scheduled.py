@@ -241,6 +241,12 @@ def scheduled_model(
     from bevelrotor.export.statespace import final_outputs, linear_model, speed_tag
 
     check_export_size(model, "export --scheduled")
+    for i, (m, _) in enumerate(model.meshes):
+        if getattr(m, "periodic", None) is not None:  # issue 18: never silently the mean mesh
+            raise BevelRotorError(
+                f"{model.locate(('meshes', i, 'periodic'))}: export --scheduled has no periodic mesh (not "
+                "implemented): export the fixed-speed FMU (--speed), or remove the table for the mean mesh"
+            )
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise BevelRotorError(f"--from {lo / RPM:g} --to {hi / RPM:g}: the scheduled FMU needs 0 < from < to [rpm]")
     if not (np.isfinite(step) and step > 0):
