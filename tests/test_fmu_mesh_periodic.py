@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bevelrotor import BevelRotorError
 from bevelrotor.analysis import mesh_floquet, mesh_transient, transient
 from bevelrotor.analysis import mesh_periodic as mp
 from bevelrotor.export import ports
@@ -157,7 +156,6 @@ def test_mathieu_inside_the_tongue_grows_at_the_floquet_rate(tmp_path):
     pm = mp.single_periodic_mesh(model)
     floq = mesh_floquet.multipliers(model, speed, pm, 2048)
     assert floq.unstable and theta[-1] > 300 * theta[0]  # |mu|^200 = 1600 (less the 1/mu part)
-    print("growth", rate, floq.growth_rate, rate / floq.growth_rate - 1)
     assert rate == pytest.approx(floq.growth_rate, rel=1e-3)
 
 
