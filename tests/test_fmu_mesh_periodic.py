@@ -206,3 +206,43 @@ def test_refusals_are_one_line_errors(tmp_path, extra, sets, says):
     says = (says,) if isinstance(says, str) else says
     assert len(lines) == 1 and all(s in lines[0] for s in says), r.stderr
     assert not (tmp_path / "m.fmu").exists()
+
+
+def test_sanitizer_driver_runs_the_periodic_mesh_fmu(tmp_path):
+    """fmu_build/tests/driver_mesh2.c under ASan + UBSan (allocations through its own callbacks):
+    CS sub-steps within one call equal single steps, FMU state round trip, ME derivatives vary in
+    time and the directional derivatives (with the -dk(t) b c^T term) equal difference quotients.
+    In CI (CI set) missing sanitizers FAIL this test instead of skipping it."""
+    import os
+    import subprocess
+    import zipfile
+
+    import fmu_helpers as FH
+    from bevelrotor.export.fmu import SANITIZE_FLAGS, _compiler, fmi2_header_dir, fmu_build_root
+
+    ok, reason = FH.have_sanitizers(os.environ.get("CC", "gcc"))
+    if not ok:
+        if os.environ.get("CI"):
+            pytest.fail(f"CI needs ASan+UBSan: {reason}")
+        pytest.skip(reason)
+    sc, model = _load("paper_mesh.toml", [PAPER_SINE])
+    lm = from_scenario(sc, model, 2800 * RPM, periodic=True, mesh_steps=64)
+    fmu = build_fmu(lm, tmp_path / "san.fmu", sanitize=True, opt_level=0)
+    md = fmpy.read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(tmp_path / "unz")
+    so = next((tmp_path / "unz" / "binaries").rglob("*.so"))
+    drv = tmp_path / "driver_mesh2"
+    cmd = [_compiler(), "-std=c99", "-O0", "-g", "-Wall", "-Wextra", "-Werror", *SANITIZE_FLAGS]
+    cmd += ["-I", str(fmi2_header_dir()), str(fmu_build_root() / "tests" / "driver_mesh2.c"), "-o", str(drv)]
+    subprocess.run([*cmd, "-ldl", "-lm"], check=True, capture_output=True, text=True)
+    s0, d0 = lm.state_names[0], f"der({lm.state_names[0]})"
+    assert [vr[f"der({n})"] - vr[d0] for n in lm.state_names] == list(range(lm.nx))
+    assert [vr[n] - vr[s0] for n in lm.state_names] == list(range(lm.nx))
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:halt_on_error=1", UBSAN_OPTIONS="halt_on_error=1")
+    args = [str(drv), str(so), md.guid, str(lm.nx), str(vr[s0]), str(vr[d0]), str(vr["mesh_max_step"]), "40"]
+    proc = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "MESH FMI2 C DRIVER OK" in out, out[-3000:]
+    assert "AddressSanitizer" not in out and "runtime error" not in out, out[-3000:]
