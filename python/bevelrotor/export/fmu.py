@@ -247,6 +247,27 @@ def render_model_description(model: LinearModel, guid: str | None = None, fmi_ve
     return fmi_xml.render_model_description(model, guid or model_guid(model, fmi_version), fmi_version)
 
 
+def _mesh_header_lines(mt) -> list[str]:
+    """``model_data.h`` lines of a periodic mesh (:class:`bevelrotor.export.mesh_fmu.MeshTable`)."""
+
+    def arr(name, vals, what):
+        return _c_array("double", name, [_num(x) for x in np.asarray(vals, float).ravel()] or ["0.0"], 4, what)
+
+    return [
+        "/* periodic gear mesh (bevelrotor.export.mesh_fmu): s = -(k - k0) c.x + k e along b */",
+        "#define MODEL_MESH 1",
+        f"#define MODEL_MESH_NH {len(mt.k) - 1}",
+        f"#define MODEL_MESH_OMEGA {_num(mt.omega_m)}",
+        f"#define MODEL_MESH_MAX_STEP {_num(mt.max_step)}",
+        arr("MODEL_MESH_K", np.column_stack([mt.k.real, mt.k.imag]), "k_m [N/m] (re, im), m = 0..NH"),
+        arr("MODEL_MESH_E", np.column_stack([mt.e.real, mt.e.imag]), "e_m [m] (re, im), m = 0..NH"),
+        arr("MODEL_MESH_B", mt.b, "b: state column of a unit force along the line of action"),
+        arr("MODEL_MESH_C", mt.c, "c: c . x = mesh deflection w . q [m]"),
+        arr("MODEL_MESH_Y", mt.ym, "y_m: output column of s"),
+        "",
+    ]
+
+
 def render_model_data_header(model: LinearModel, guid: str | None = None, fmi_version: int = 2) -> str:
     """The generated C header ``model_data.h`` (all model data the C core needs)."""
     fmi_version = _check_version(fmi_version)
@@ -297,7 +318,7 @@ def render_model_data_header(model: LinearModel, guid: str | None = None, fmi_ve
     else:
         lines += ["#define MODEL_SCHED 0", ""]
     if getattr(model, "mesh", None) is not None:
-        lines += model.mesh.header_lines()
+        lines += _mesh_header_lines(model.mesh)
     else:
         lines += ["#define MODEL_MESH 0", ""]
     for k, v in VR_KINDS.items():

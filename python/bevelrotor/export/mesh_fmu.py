@@ -48,7 +48,6 @@ import numpy as np
 from scipy import linalg
 
 from bevelrotor import BevelRotorError
-from bevelrotor.export.fmi_xml import num
 
 #: default Co-Simulation sub-steps per mesh period (Newmark's error ~ 1.6e-5 of the amplitude)
 STEPS_PER_PERIOD = 2048
@@ -76,29 +75,6 @@ class MeshTable:
         for a in (self.k, self.e, self.b, self.c, self.ym, [self.omega_m, self.max_step, self.mesh_index]):
             h.update(np.ascontiguousarray(np.asarray(a)).tobytes())
         return h.hexdigest()
-
-    def header_lines(self) -> list[str]:
-        from bevelrotor.export.fmu import _c_array
-
-        def arr(name, vals, what):
-            v = np.asarray(vals, float).ravel()
-            return _c_array("double", name, [num(x) for x in v] or ["0.0"], 4, what)
-
-        kk = np.column_stack([self.k.real, self.k.imag])
-        ee = np.column_stack([self.e.real, self.e.imag])
-        return [
-            "/* periodic gear mesh (bevelrotor.export.mesh_fmu): s = -(k - k0) c.x + k e along b */",
-            "#define MODEL_MESH 1",
-            f"#define MODEL_MESH_NH {len(self.k) - 1}",
-            f"#define MODEL_MESH_OMEGA {num(self.omega_m)}",
-            f"#define MODEL_MESH_MAX_STEP {num(self.max_step)}",
-            arr("MODEL_MESH_K", kk, "k_m [N/m] (re, im), m = 0..NH"),
-            arr("MODEL_MESH_E", ee, "e_m [m] (re, im), m = 0..NH"),
-            arr("MODEL_MESH_B", self.b, "b: state column of a unit force along the line of action"),
-            arr("MODEL_MESH_C", self.c, "c: c . x = mesh deflection w . q [m]"),
-            arr("MODEL_MESH_Y", self.ym, "y_m: output column of s"),
-            "",
-        ]
 
 
 def _state_vectors(lm, model, speed: float, w: np.ndarray):
@@ -136,12 +112,11 @@ def _state_vectors(lm, model, speed: float, w: np.ndarray):
 def mesh_table(lm, model, speed: float, inputs, outputs, steps_per_period: int = STEPS_PER_PERIOD) -> MeshTable:
     """The :class:`MeshTable` of the scenario's one periodic mesh for the exported ``lm``.
 
-    ``inputs``/``outputs``: the resolved ports ``lm`` was built with
-    (:func:`bevelrotor.export.ports.resolve`).
+    ``inputs``/``outputs``: the resolved ports ``lm`` was built with, ``outputs`` the final list
+    (:func:`bevelrotor.export.statespace.final_outputs`).
     """
     from bevelrotor.analysis.mesh_periodic import reduced_vector, single_periodic_mesh
     from bevelrotor.export.output_rows import output_rows
-    from bevelrotor.export.statespace import final_outputs
 
     pm = single_periodic_mesh(model)
     spec = model.meshes[pm.index][0].periodic
@@ -156,7 +131,7 @@ def mesh_table(lm, model, speed: float, inputs, outputs, steps_per_period: int =
     w = reduced_vector(model, pm)
     b, c = _state_vectors(lm, model, speed, w)
     red = model.reduced(speed)
-    rows = output_rows(model, speed, inputs, final_outputs(model, inputs, (), outputs))
+    rows = output_rows(model, speed, inputs, outputs)
     if [p.name for p in rows.ports] != [p.name for p in lm.outputs]:
         raise BevelRotorError(f"{lm.name}: output rows do not match the exported outputs")
     ym = rows.Ca @ linalg.solve(red.M, w, assume_a="pos")
@@ -191,9 +166,7 @@ def mesh_constants(mt: MeshTable) -> tuple:
 def fmu_carries_mesh(model, fc=None, *, modelica=None, ssp=None, mesh_steps=None) -> bool:
     """True if the exported FMU carries a periodic mesh; the Modelica and SSP exports and a reduced
     model (``fc``: ``--max-frequency``) refuse one in one line naming the table."""
-    from bevelrotor.analysis.mesh_transient import has_periodic_mesh
-
-    if not has_periodic_mesh(model):
+    if not any(getattr(m, "periodic", None) is not None for m, _ in model.meshes):
         if mesh_steps is not None:
             raise BevelRotorError("--mesh-steps: the scenario has no periodic mesh (meshes.N.periodic)")
         return False

@@ -195,10 +195,9 @@ def from_scenario(
             from bevelrotor import BevelRotorError
 
             raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: only the FMU (export --fmu) carries a "
-                "periodic mesh (not the SSP, Modelica or state-space exports): remove the "
-                "[meshes.periodic] table to export the mean mesh stiffness, or integrate the "
-                "periodic mesh with simulate --master newmark"
+                f"{model.locate(('meshes', i, 'periodic'))}: this state-space model has no periodic "
+                "mesh (not implemented; only export --fmu carries one): remove the [meshes.periodic] "
+                "table for the mean mesh stiffness, or integrate it with simulate --master newmark"
             )
     check_export_size(model)
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user typed, without the rad/s round trip
@@ -224,7 +223,7 @@ def from_scenario(
         from bevelrotor.export import mesh_fmu
 
         kw = {} if mesh_steps is None else {"steps_per_period": mesh_steps}
-        lm.mesh = mesh_fmu.mesh_table(lm, model, speed, ins, outs, **kw)
+        lm.mesh = mesh_fmu.mesh_table(lm, model, speed, ins, final_outputs(model, ins, (), outs), **kw)
         lm.constants = lm.constants + mesh_fmu.mesh_constants(lm.mesh)
         lm.description += (
             f". Periodic mesh {lm.mesh.mesh_index + 1}: k(tau), e(tau) at tau = {lm.mesh.omega_m:.6g} t "
