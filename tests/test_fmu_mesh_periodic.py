@@ -82,7 +82,7 @@ def paper(tmp_path_factory):
     speed = 2800 * RPM
     lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=128)
     d = tmp_path_factory.mktemp("paper_mesh")
-    return sc, model, speed, lm, {v: build_fmu(lm, d / f"p{v}.fmu", fmi_version=v) for v in (2, 3)}
+    return sc, model, speed, lm, {v: build_fmu(lm, d / f"p{v}.fmu", fmi_version=v, opt_level=0) for v in (2, 3)}
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
@@ -99,7 +99,7 @@ def test_cs_equals_newmark_mathieu_pair(tmp_path):
     sc, model = _load("mathieu_mesh.toml", [MATHIEU_STE])
     speed = 4500 * RPM  # outside the tongue: bounded response to the STE
     lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=256)
-    f = build_fmu(lm, tmp_path / "m.fmu")
+    f = build_fmu(lm, tmp_path / "m.fmu", opt_level=0)
     t, y, stop, h = _python_run(sc, model, speed, lm, periods=40)
     tf, yf = _fmu_run(f, lm, stop, h)
     assert _worst(yf, y) < 1e-8
@@ -115,8 +115,8 @@ def test_zero_variation_model_exchange_is_todays_fmu(tmp_path):
     lm = from_scenario(sc, model, speed, periodic=True)
     lm0 = from_scenario(today, model0, speed)
     assert lm0.mesh is None and np.array_equal(lm.A, lm0.A) and np.array_equal(lm.C, lm0.C)
-    a = build_fmu(lm, tmp_path / "a.fmu")
-    b = build_fmu(lm0, tmp_path / "b.fmu")
+    a = build_fmu(lm, tmp_path / "a.fmu", opt_level=0)
+    b = build_fmu(lm0, tmp_path / "b.fmu", opt_level=0)
     kw = {"fmi_type": "ModelExchange", "relative_tolerance": 1e-8}
     ta, ya = _fmu_run(a, lm, 0.004, 2e-5, **kw)
     tb, yb = _fmu_run(b, lm0, 0.004, 2e-5, **kw)
@@ -132,7 +132,7 @@ def test_model_exchange_cvode_matches_co_simulation(tmp_path):
     errs = []
     for n in (128, 256):
         lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=n)
-        f = build_fmu(lm, tmp_path / f"m{n}.fmu")
+        f = build_fmu(lm, tmp_path / f"m{n}.fmu", opt_level=0)
         dt = 8 * 2 * np.pi / lm.mesh.omega_m / 128
         stop = 20 * 128 * dt / 8
         _, ycs = _fmu_run(f, lm, stop, dt)
@@ -146,7 +146,7 @@ def test_mathieu_inside_the_tongue_grows_at_the_floquet_rate(tmp_path):
     sc, model = _load("mathieu_mesh.toml")  # no STE: the free motion from a start twist
     speed = 500 * 1.004  # rad/s: inside the first tongue (omega_m = 2 omega0 at 500 rad/s)
     lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=512)
-    f = build_fmu(lm, tmp_path / "m.fmu")
+    f = build_fmu(lm, tmp_path / "m.fmu", opt_level=0)
     T = 2 * np.pi / lm.mesh.omega_m
     periods = 200
     _, y = _fmu_run(f, lm, periods * T, T, start_values={lm.state_names[0]: 1e-6})

@@ -67,10 +67,22 @@ void br_mesh_destroy(BrModel *m)
     m->mesh = NULL;
 }
 
+/* tau - 2 pi n in [-pi, pi] (Cody-Waite: n HI is exact for n < 2^29 mesh periods), so that
+ * m tau stays where br_sincos is accurate to 1 ulp however long the run */
+#define BR_2PI_HI 6.283185482025146484375
+#define BR_2PI_LO (-1.748455600074497e-07)
+static double reduce_angle(double tau)
+{
+    double n = tau * 0.15915494309189533577;
+    if (!(n > -1e15 && n < 1e15)) return tau; /* non-finite or beyond any run: br_sincos's NaN */
+    n = n >= 0.0 ? (double)(long long)(n + 0.5) : -(double)(long long)(0.5 - n);
+    return (tau - n * BR_2PI_HI) - n * BR_2PI_LO;
+}
+
 /* k(tau) - k0 and e(tau) from the series (as PeriodicMesh._eval: c0 + 2 Re sum c_m e^{i m tau}) */
 static void series(double t, double *dk, double *e)
 {
-    const double tau = MODEL_MESH_OMEGA * t;
+    const double tau = reduce_angle(MODEL_MESH_OMEGA * t);
     double sk = 0.0, se = 0.0;
     unsigned k;
     for (k = 1; k <= (unsigned)MODEL_MESH_NH; ++k) {
