@@ -92,7 +92,7 @@ def test_cs_equals_newmark_paper_system_10_percent_variation(paper, fmi):
     t, y, stop, h = _python_run(sc, model, speed, lm, periods=12)
     tf, yf = _fmu_run(fmus[fmi], lm, stop, 8 * h)  # 8 sub-steps per communication step
     assert len(tf) == len(t[::8])
-    assert _worst(yf, y[::8]) < 1e-8  # measured 3e-10 (round-off; the target 1e-8)
+    assert _worst(yf, y[::8]) < 1e-8  # measured 3.9e-11 (round-off; the target 1e-8)
 
 
 def test_cs_equals_newmark_mathieu_pair(tmp_path):
