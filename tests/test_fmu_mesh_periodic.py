@@ -95,6 +95,18 @@ def test_cs_equals_newmark_paper_system_10_percent_variation(paper, fmi):
     assert _worst(yf, y[::8]) < 1e-8  # measured 3.9e-11 (round-off; the issue's target 1e-8)
 
 
+def test_cs_equals_newmark_paper_mesh_as_shipped_iso_variation(tmp_path):
+    """scenarios/paper_mesh.toml unchanged: the ISO contact-line stiffness (48 % peak to peak, 24
+    harmonics) and its STE."""
+    sc, model = _load("paper_mesh.toml")
+    speed = 2800 * RPM
+    lm = from_scenario(sc, model, speed, periodic=True, mesh_steps=64)
+    f = build_fmu(lm, tmp_path / "iso.fmu", opt_level=0)
+    t, y, stop, h = _python_run(sc, model, speed, lm, periods=8)
+    tf, yf = _fmu_run(f, lm, stop, 4 * h)
+    assert _worst(yf, y[::4]) < 1e-8
+
+
 def test_cs_equals_newmark_mathieu_pair(tmp_path):
     sc, model = _load("mathieu_mesh.toml", [MATHIEU_STE])
     speed = 4500 * RPM  # outside the tongue: bounded response to the STE
