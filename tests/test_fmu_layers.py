@@ -14,7 +14,10 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "fmu_build" / "src"
 # layer of each unit, top first; a unit may use units of a strictly lower layer only
-LAYERS = {"fmi2_glue": 4, "fmi3_glue": 4, "br_model": 3, "br_sched": 2, "br_instance": 1, "br_linalg": 0}
+LAYERS = {"fmi2_glue": 4, "fmi3_glue": 4, "br_model": 3, "br_bearing": 3, "br_sched": 2, "br_instance": 1, "br_linalg": 0}
+# the bearing FMU's core is a second implementation of br_model.h (compiled instead of br_model.c):
+# it includes that header and defines its functions as br_model.c does
+IMPLEMENTS = {"br_bearing": "br_model"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(br_\w+)\.h"', re.MULTILINE)
 DECL = re.compile(r"^BR_INTERNAL\s+[\w\s\*]+?\b(br_\w+)\s*\(", re.MULTILINE)
 
@@ -37,8 +40,8 @@ def test_every_core_file_is_in_a_layer():
 def test_includes_point_down(unit):
     for ext in ("c", "h"):
         for inc in INCLUDE.findall(_text(unit, ext)):
-            if inc == unit:
-                continue  # a unit's own header
+            if inc == unit or IMPLEMENTS.get(unit) == inc:
+                continue  # a unit's own header (or the interface it implements)
             assert LAYERS[inc] < LAYERS[unit], f"{unit}.{ext} includes {inc}.h (layer {LAYERS[inc]} >= {LAYERS[unit]})"
 
 
@@ -47,7 +50,7 @@ def test_calls_point_down(unit):
     """No function declared by a header of the same or a higher layer is named in this unit."""
     code = _text(unit, "c") + _text(unit, "h")
     for other, layer in LAYERS.items():
-        if other == unit or layer < LAYERS[unit]:
+        if other == unit or layer < LAYERS[unit] or IMPLEMENTS.get(unit) == other:
             continue
         used = {f for f in _declared(other) if re.search(rf"\b{f}\s*\(", code)}
         assert not used, f"{unit} calls {sorted(used)} of {other} (layer {layer} >= {LAYERS[unit]})"

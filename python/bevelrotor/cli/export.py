@@ -538,7 +538,9 @@ def register(sub):
     sp.add_argument("--set", action="append", metavar="KEY=VALUE")
     sp.add_argument("--force", action="store_true", help="overwrite existing files")
     sp.add_argument("--json", action="store_true")
-    sp.set_defaults(func=cmd_export)
+    from bevelrotor.cli.export_bearing import add_arguments  # --bearing-fmu NODE (issue 17): dispatches there
+
+    add_arguments(sp, cmd_export)
 
     sp = sub.add_parser("simulate", help="time-domain run of the torque of eq. (18) through the FMU")
     sp.add_argument("source", help="scenario .toml or an exported .fmu")
