@@ -113,8 +113,10 @@ def _support(model, node):
             return s
     have = journal_nodes(model)
     listed = ", ".join(str(n) for n in have) if have else "none"
+    there = [s.kind for s in model.supports if str(s.node) == str(node)]
+    has = f" (its supports: {', '.join(there)}; tilting pads stay linear)" if there else ""
     raise BevelRotorError(
-        f"--bearing-fmu {node}: node {node} has no plain journal bearing (journal bearings at nodes: {listed})"
+        f"--bearing-fmu {node}: node {node} has no plain journal bearing{has}; journal bearings at nodes: {listed}"
     )
 
 
