@@ -10,6 +10,10 @@
 #         run with ASAN_OPTIONS=detect_leaks=1
 #   all   both
 #
+# Each target also builds the nonlinear journal-bearing FMU (bevelrotor.export.bearing_fmu: bearing 1
+# of scenarios/paper_oilfilm.toml at 3000 rpm, FMI 2.0 and 3.0) and runs its C driver
+# (tests/driver_bearing.c: the force against a quadrature of the film pressure, misuse, leaks).
+#
 # Needs: gcc (with libasan/libubsan for "asan"), python3 with numpy and fmpy (the FMI 2.0
 # headers come from fmpy's c-code folder; nothing is downloaded).  The package is taken
 # from ../python, installed or not.  Environment: OUT (output folder, default
@@ -68,10 +72,36 @@ build_asan() {
     done
 }
 
+build_bearing() { # $1 = 0 (plain) or 1 (ASan+UBSan)
+    for V in 2 3; do
+        NAME=Bearing$V; [ "$1" = 1 ] && NAME=Bearing${V}Asan
+        echo "== FMI $V.0 bearing FMU -> $OUT/$NAME.fmu"
+        "$PY" - "$OUT/$NAME" "$V" "$1" "$ROOT/scenarios/paper_oilfilm.toml" <<'EOF2'
+import math, sys
+from pathlib import Path
+from bevelrotor.export.bearing_fmu import build_bearing_driver, build_bearing_fmu
+d, v, asan, scen = Path(sys.argv[1]), int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4]
+fmu = build_bearing_fmu(scen, 1, d.with_suffix(".fmu"), speed=3000 * math.pi / 30, fmi_version=v, sanitize=asan, keep_dir=d)
+if not asan:
+    from fmpy.validation import validate_fmu
+    problems = validate_fmu(str(fmu))
+    print("fmpy validation:", "OK" if not problems else problems)
+    if problems:
+        sys.exit(1)
+print(build_bearing_driver(d, sanitize=asan))
+EOF2
+        DRV="$OUT/$NAME/driver_bearing"; [ "$1" = 1 ] && DRV="${DRV}_asan"
+        LIB="$(ls "$OUT/$NAME"/binaries/*/*"$SOEXT")"
+        ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1}" \
+        UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}" \
+            "$DRV" "$LIB"
+    done
+}
+
 case "$WHAT" in
-    demo) build_demo ;;
-    asan) build_asan ;;
-    all) build_demo; build_asan ;;
+    demo) build_demo; build_bearing 0 ;;
+    asan) build_asan; build_bearing 1 ;;
+    all) build_demo; build_bearing 0; build_asan; build_bearing 1 ;;
     *) echo "usage: $0 [demo|asan|all]" >&2; exit 2 ;;
 esac
 echo "== done ($OUT)"

@@ -377,3 +377,32 @@ def test_cli_bad_input_one_line_exit_2(tmp_path, capsys, extra, needle):
     assert rc == 2 and len(lines) == 1 and "Traceback" not in err, err
     assert needle in lines[0], lines[0]
     assert not (tmp_path / "X").exists()
+
+
+# ---------------------------------------------------------------------------------- sanitizers
+@pytest.mark.parametrize("version", [2, 3])
+def test_sanitizer_driver_against_the_quadrature_of_the_pressure(model, tmp_path, version):
+    """fmu_build/tests/driver_bearing.c under ASan+UBSan: the force against a numerical
+    quadrature of the pi-film pressure (no closed form) to 1e-8, misuse -> error + log, no leak."""
+    import os
+    import re
+    import subprocess
+
+    from bevelrotor.export.bearing_fmu import build_bearing_driver
+
+    ok, reason = H.have_sanitizers(os.environ.get("CC", "gcc"))
+    if not ok:
+        pytest.skip(reason)
+    kd = tmp_path / "build"
+    build_bearing_fmu(model, 1, tmp_path / "b.fmu", speed=SPEED, fmi_version=version, sanitize=True, keep_dir=kd)
+    driver = build_bearing_driver(kd, sanitize=True)
+    (lib,) = (kd / "binaries").rglob(f"*{fmpy.sharedLibraryExtension}")
+    env = dict(os.environ)
+    env["ASAN_OPTIONS"] = "detect_leaks=1:abort_on_error=0:halt_on_error=1"
+    env["UBSAN_OPTIONS"] = "halt_on_error=1:print_stacktrace=1"
+    env.pop("LD_PRELOAD", None)
+    proc = subprocess.run([str(driver), str(lib)], capture_output=True, text=True, env=env, timeout=120)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert re.search(r"\d+ checks, 0 failures", out), out
+    assert "ERROR: AddressSanitizer" not in out and "runtime error" not in out, out

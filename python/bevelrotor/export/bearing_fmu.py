@@ -31,6 +31,7 @@ Public API
 ``build_bearing_fmu(source, node, path, *, speed, fmi_version=2, name=None, sanitize=False, keep_dir=None) -> Path``
 ``describe_bearing(source, node, speed, name=None) -> BearingDescription``
 ``journal_nodes(model) -> list``
+``build_bearing_driver(build_dir, *, sanitize=True, out=None) -> Path`` (C test driver, ASan+UBSan)
 """
 
 from __future__ import annotations
@@ -50,7 +51,14 @@ import numpy as np
 from bevelrotor import BevelRotorError, __version__
 from bevelrotor.export import bearing_xml as bx
 
-__all__ = ["BearingDescription", "build_bearing_fmu", "describe_bearing", "journal_nodes", "bearing_guid"]
+__all__ = [
+    "BearingDescription",
+    "build_bearing_driver",
+    "build_bearing_fmu",
+    "describe_bearing",
+    "journal_nodes",
+    "bearing_guid",
+]
 
 RPM = math.pi / 30.0
 MODEL_TEXT = "short bearing (Ocvirk), pi-film (half-Sommerfeld) cavitation, closed form; no contact (e/c < 1)"
@@ -305,4 +313,25 @@ def build_bearing_fmu(
     finally:
         if tmp is not None:
             tmp.cleanup()
+    return out
+
+
+def build_bearing_driver(build_dir, *, sanitize: bool = True, out=None) -> Path:
+    """Compile ``fmu_build/tests/driver_bearing.c`` against a kept bearing-FMU build folder (its
+    ``sources/model_data.h`` picks FMI 2.0 or 3.0). Run it as ``driver_bearing <lib>``; it exits
+    nonzero if a check failed. With ``sanitize`` (default) it is built with ASan+UBSan, as the
+    sanitized FMUs need."""
+    from bevelrotor.export import fmu as F
+
+    build_dir = Path(build_dir)
+    src = build_dir / "sources"
+    if not (src / "model_data.h").is_file() or "MODEL_BEARING 1" not in (src / "model_data.h").read_text():
+        raise BevelRotorError(f"{src}: no bearing model_data.h (build the bearing FMU with keep_dir first)")
+    out = Path(out) if out is not None else build_dir / ("driver_bearing_asan" if sanitize else "driver_bearing")
+    cmd = [F._compiler(), "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror"]
+    if sanitize:
+        cmd += list(F.SANITIZE_FLAGS)
+    cmd += ["-I", str(F.fmi2_header_dir()), "-I", str(src), "-I", str(F.fmu_build_root() / "tests")]
+    cmd += [str(F.fmu_build_root() / "tests" / "driver_bearing.c"), "-o", str(out), "-ldl", "-lm"]
+    F._run(cmd, "compiling the bearing C test driver")
     return out
