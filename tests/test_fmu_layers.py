@@ -14,7 +14,15 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "fmu_build" / "src"
 # layer of each unit, top first; a unit may use units of a strictly lower layer only
-LAYERS = {"fmi2_glue": 4, "fmi3_glue": 4, "br_model": 3, "br_bearing": 3, "br_sched": 2, "br_instance": 1, "br_linalg": 0}
+LAYERS = {
+    "fmi2_glue": 4,
+    "fmi3_glue": 4,
+    "br_model": 3,
+    "br_bearing": 3,
+    "br_sched": 2,
+    "br_instance": 1,
+    "br_linalg": 0,
+}
 # the bearing FMU's core is a second implementation of br_model.h (compiled instead of br_model.c):
 # it includes that header and defines its functions as br_model.c does
 IMPLEMENTS = {"br_bearing": "br_model"}

@@ -304,8 +304,8 @@ def build_bearing_fmu(
         part = out.with_name(out.name + ".part")
         try:
             with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as zf:
-                for f in [build_dir / "modelDescription.xml", lib, *sorted(src.iterdir())]:
-                    zf.write(f, f.relative_to(build_dir).as_posix())
+                for item in [build_dir / "modelDescription.xml", lib, *sorted(src.iterdir())]:
+                    zf.write(item, item.relative_to(build_dir).as_posix())
             os.replace(part, out)
         finally:
             if part.exists():
