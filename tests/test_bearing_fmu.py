@@ -297,6 +297,37 @@ def test_simulate_fmu_with_an_orbit_input(fmus, version):
     assert np.ptp(res["Fx"]) > 100  # the orbit really loads the film
 
 
+def test_libcosim_steps_it_and_stops_at_the_clearance(fmus):
+    """libcosim (the SSP's master) loads the FMI 2 CS binary: outputs = Python's force of the
+    inputs set before the step; an input beyond the clearance makes the step fail."""
+    pytest.importorskip("libcosimpy")
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.ERROR)
+    md = read_model_description(str(fmus[2]))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    par = {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter"}
+    c = par["clearance"]
+    ex = CosimExecution.from_step_size(step_size=100_000)
+    idx = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(fmus[2]), instance_name="bearing"))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(observer=obs)
+    man = CosimManipulator.create_override()
+    ex.add_manipulator(manipulator=man)
+    for k in range(4):
+        u = (0.1 * c, -0.1 * c * k, 0.01 * c * 300, 0.0)
+        man.slave_real_values(idx, [vr[n] for n in INPUTS], list(u))
+        assert ex.step()
+        out = obs.last_real_values(slave_index=idx, variable_references=[vr["Fx"], vr["Fy"]])
+        np.testing.assert_allclose(out, _python(par, *u)[0], rtol=0, atol=1e-12 * 2e4)
+    man.slave_real_values(idx, [vr["y"]], [-2 * c])
+    assert not ex.step()
+
+
 # ---------------------------------------------------------------------------------- errors
 @pytest.mark.parametrize("version, kind", KINDS)
 @pytest.mark.parametrize("ecc", [1.0, 1.5])
