@@ -188,7 +188,7 @@ def test_zero_input_gives_zero_force_and_the_static_load(model, fmus, version, k
     out = b.outputs(0.0, 0.0, 0.0, 0.0)
     b.close()
     assert out[0] == 0.0 and out[1] == 0.0
-    s = next(s for s in model.supports if s.node == NODE)
+    s = next(s for s in model.supports if s.node == NODE and s.kind == "journal")
     Q = s.load_frame()
     static = s.load * Q[:, 1]  # the film carries the load along +y' of the load frame
     np.testing.assert_allclose(out[2:4], static, rtol=0, atol=1e-9 * s.load)
@@ -207,7 +207,7 @@ def test_jacobian_through_the_fmu_is_the_eight_coefficients(model, fmus, version
         d[j] = steps[j]
         J[:, j] = (b.outputs(*d)[:2] - b.outputs(*(-d))[:2]) / (2 * steps[j])
     b.close()
-    s = next(s for s in model.supports if s.node == NODE)
+    s = next(s for s in model.supports if s.node == NODE and s.kind == "journal")
     K, C = s.coefficients(model.rotor_speeds(SPEED))
     np.testing.assert_allclose(-J[:, :2], K, rtol=0, atol=1e-6 * np.abs(K).max())
     np.testing.assert_allclose(-J[:, 2:], C, rtol=0, atol=1e-6 * np.abs(C).max())
@@ -218,7 +218,7 @@ def test_fmu_force_is_the_python_integrations_bearing_force(model, fmus):
     x, y DOFs for journal displacement z and velocity v: the FMU's Fx, Fy for the same inputs."""
     from bevelrotor.analysis.nonlinear_bearings import JournalBearings
 
-    s = next(s for s in model.supports if s.node == NODE)
+    s = next(s for s in model.supports if s.node == NODE and s.kind == "journal")
     jb = JournalBearings(model, [s])
     jb.set_speed(SPEED)
     b = Bearing(fmus[2], 2, "CS")
@@ -248,6 +248,61 @@ def test_film_in_any_frame_is_the_same_film_reflection_reverses_spin(reflect):
         Fl = np.array(short_bearing_force(pl[0], pl[1], vl[0], vl[1], W, R, L, c, mu), dtype=float)
         Fg = np.array(short_bearing_force(p[0], p[1], v[0], v[1], np.linalg.det(Q) * W, R, L, c, mu), dtype=float)
         np.testing.assert_allclose(Q @ Fl, Fg, rtol=0, atol=1e-12 * np.hypot(*Fg))
+
+
+def _mirror_scenario(tmp_path) -> Path:
+    """ROSS's two-shaft pair (rotor 2 spins about its -z) with bearing 3 (node 6, rotor 2) a plain
+    journal: the load frame is mirrored there, the FMU's speed must come out negative."""
+    text = (ROOT / "scenarios" / "ross_two_shaft.toml").read_text()
+    old = 'node = 6\nkind = "linear"\nkxx = 10.1e6\nkyy = 41.6e6\ncxx = 3e3\ncyy = 3e3'
+    assert old in text
+    new = 'node = 6\nkind = "journal"\ndiameter = 0.1\nlength = 0.05\nclearance_ratio = 0.002\nviscosity = 0.0221'
+    p = tmp_path / "mirror.toml"
+    p.write_text(text.replace(old, new))
+    return p
+
+
+@pytest.mark.parametrize("case", ["tooth_forces_rotate_the_load", "counter_rotating_rotor_mirrors_it"])
+def test_frames_the_rotor_uses_when_the_load_frame_is_not_the_identity(tmp_path, case):
+    """Static force along the load direction, Jacobian = the rotated/mirrored eight coefficients,
+    and the force = the Python integration's, in a frame turned by the tooth forces of 3000 N m
+    (Q a 12 degree rotation) and on a rotor spinning about -z (Q a reflection)."""
+    from bevelrotor.analysis.nonlinear_bearings import JournalBearings
+    from bevelrotor.export import operating_point
+    from bevelrotor.scenario import load_scenario
+    from bevelrotor.system import RotorTrain
+
+    if case.startswith("tooth"):
+        sc = operating_point.apply(load_scenario(OIL, []), speed=SPEED, torque=3000.0, power=None, axial_support=None)
+        node, speed, det = 1, SPEED, 1.0
+    else:
+        sc = load_scenario(_mirror_scenario(tmp_path), [])
+        node, speed, det = 6, 100.0, -1.0
+    m = RotorTrain(sc.train)
+    s = next(s for s in m.supports if s.node == node and s.kind == "journal")
+    Q = s.load_frame() @ np.diag([det, 1.0])
+    assert np.linalg.det(Q) == pytest.approx(det) and not np.allclose(Q, np.eye(2))
+    b = Bearing(build_bearing_fmu(m, node, tmp_path / "b.fmu", speed=speed), 2, "CS")
+    assert math.copysign(1.0, b.start["speed"]) == det
+    np.testing.assert_allclose(b.outputs(0, 0, 0, 0)[2:4], s.load * Q[:, 1], rtol=0, atol=1e-9 * s.load)
+    c, w = b.start["clearance"], abs(b.start["speed"])
+    steps = np.array([1e-6 * c, 1e-6 * c, 1e-6 * c * w, 1e-6 * c * w])
+    J = np.array(
+        [
+            (b.outputs(*(np.eye(4)[j] * steps[j]))[:2] - b.outputs(*(-np.eye(4)[j] * steps[j]))[:2]) / (2 * steps[j])
+            for j in range(4)
+        ]
+    ).T
+    K, C = s.coefficients(m.rotor_speeds(speed))
+    np.testing.assert_allclose(-J[:, :2], K, rtol=0, atol=1e-6 * np.abs(K).max())
+    np.testing.assert_allclose(-J[:, 2:], C, rtol=0, atol=1e-6 * np.abs(C).max())
+    jb = JournalBearings(m, [s])
+    jb.set_speed(speed)
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        z, v = rng.uniform(-0.3, 0.3, 2) * c, rng.uniform(-0.3, 0.3, 2) * c * w
+        np.testing.assert_allclose(b.outputs(*z, *v)[:2], jb.evaluate(z, v, 0.0)[0], rtol=0, atol=1e-9 * s.load)
+    b.close()
 
 
 # ---------------------------------------------------------------------------------- Co-Simulation
