@@ -396,6 +396,9 @@ def test_journal_at_or_outside_clearance_is_an_error_status_not_nan(fmus, versio
         b.get(OUTPUTS)
     assert "error" in str(ex.value).lower()
     assert any("outside its clearance" in m and "e/c" in m for m in b.msgs()), b.msgs()
+    if kind == "CS":  # a step taken with such inputs fails too (a master may read outputs later)
+        with pytest.raises(FMICallException):
+            b.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
 
 
 @pytest.mark.parametrize("version", [2, 3])

@@ -16,7 +16,8 @@
  * Outputs are algebraic functions of the current inputs and parameters (direct feedthrough, no
  * states): Model Exchange has nothing to integrate, a Co-Simulation step only advances time.  A
  * journal at or outside the clearance (e/c >= 1: the film force is singular there, the model has
- * no contact) fails the call that asks for an output, with a one-line reason; nothing returns NaN.
+ * no contact) fails the call that asks for an output, and a Co-Simulation step taken with such
+ * inputs, with a one-line reason; nothing returns NaN.
  * Parameters are fixed (settable before ExitInitializationMode) and checked there.  No FMU state,
  * no directional derivatives, no input derivatives (the modelDescription says so).
  *
@@ -476,7 +477,7 @@ int br_exit_initialization(BrModel *m)
 
 int br_do_step(BrModel *m, const char *fn, double tc, double h, int *recomputed)
 {
-    double at, tol;
+    double at, tol, y[MODEL_NY];
     *recomputed = 0;
     if (!is_finite(h) || !(h > 0.0))
         return br_fail(m, "%s: communicationStepSize = %g must be positive and finite", fn, h);
@@ -491,6 +492,9 @@ int br_do_step(BrModel *m, const char *fn, double tc, double h, int *recomputed)
     if (!(dabs(tc - m->time) <= tol))
         return br_fail(m, "%s: currentCommunicationPoint = %.17g does not match the FMU time %.17g", fn, tc,
                        m->time);
+    /* the inputs of this step must be a journal inside its clearance: a master that reads the
+     * outputs only later still stops at the step that left the bearing */
+    if (outputs(m, fn, y)) return 1;
     m->time = tc + h; /* no states: the outputs follow the inputs of the next exchange */
     return 0;
 }

@@ -303,6 +303,7 @@ static void test_errors(int cs)
     u[0] = 3.0 * P[2];
     CHECK(set_inputs(c, u) == ST_OK, "set inputs outside the clearance");
     EXPECT_ERROR(get_outputs(c, y), "journal at e/c = 3");
+    if (cs) EXPECT_ERROR(do_step(c, 0.0, 1e-3), "doStep with the journal outside its clearance");
     api.Free(c);
     /* a bad parameter fails the end of initialization */
     c = inst(cs, MODEL_GUID);
