@@ -72,6 +72,7 @@ SPEED_OPTIONS = [
     ("modes", "--speed", []),
     ("response", "--speed", ["--excitation", "unbalance"]),
     ("export", "--speed", ["--fmu", "{tmp}/x.fmu"]),
+    ("export", "--speed", ["--bearing-fmu", "1", "--fmu", "{tmp}/b.fmu"]),
     ("simulate", "--speed", ["--duration", "0.01", "--step", "1e-4"]),
     ("crosscheck", "--speed", []),
     ("level1", "--speed", []),
