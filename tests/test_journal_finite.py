@@ -6,8 +6,8 @@
   1-D Reynolds equation d/dtheta(h^3 dp/dtheta) = 6 mu Omega R^2 dh/dtheta is integrated exactly:
   p = 6 mu Omega R^2 (int h^-2 - h_m int h^-3), h_m = int h^-2 / int h^-3 over the period;
 * grid refinement converges.
-A published finite-bearing table (Raimondi & Boyd 1958) uses the Reynolds (Swift-Stieber)
-rupture condition, not the Guembel clip of this model, and is not compared here.
+The published finite-bearing table (Raimondi & Boyd 1958) uses the Reynolds (Swift-Stieber)
+rupture condition, not the Guembel clip: tests/test_journal_finite_reynolds.py compares it.
 """
 
 import math
