@@ -10,8 +10,9 @@ Cylindrical pairs (spur, helical; external only), ISO 6336-1:2006 clause 9, meth
   - a_w sin(alpha_wt)) / p_bt, p_bt = pi m_t cos(alpha_t); overlap ratio
   eps_beta = b sin(beta) / (pi m_n);
 * theoretical single stiffness c'_th = 1 / q', q' = C1 + C2/zn1 + C3/zn2 + C4 x1 + C5 x1/zn1
-  + C6 x2 + C7 x2/zn2 + C8 x1^2 + C9 x2^2 [mm um / N], zn = z / cos^3(beta) (the coefficients
-  C1..C9 of ISO 6336-1 table 8, :data:`ISO_Q`);
+  + C6 x2 + C7 x2/zn2 + C8 x1^2 + C9 x2^2 [mm um / N], zn = z / (cos^2(beta_b) cos(beta)) (the
+  coefficients C1..C9 of ISO 6336-1 table 8, :data:`ISO_Q`; the virtual number of teeth as
+  ISO/TR 6336-30 example 1 evaluates it, tests/test_gear_mesh_iso_example.py);
 * single stiffness c' = c'_th C_M C_R C_B cos(beta) (E_eq / E_steel): C_M = 0.8 (theoretical to
   measured), C_R gear-blank factor (1: solid), basic-rack factor
   C_B = (1 + 0.5 (1.2 - h_fP/m_n)) (1 - 0.02 (20 - alpha_n[deg])), E_eq = 2 E1 E2 / (E1 + E2),
@@ -213,26 +214,16 @@ class CylindricalPair:
     # -------------------------------------------------------------- ISO 6336-1 stiffness
     @property
     def virtual_teeth(self) -> tuple[float, float]:
-        c3 = math.cos(self.beta) ** 3
-        return self.z1 / c3, self.z2 / c3
+        """zn = z / (cos^2(beta_b) cos(beta)): ISO 6336's virtual number of teeth (the value
+        ISO/TR 6336-30 example 1 uses in q'; z / cos^3(beta) is its usual approximation)."""
+        c = math.cos(self.beta_b) ** 2 * math.cos(self.beta)
+        return self.z1 / c, self.z2 / c
 
     @property
     def flexibility(self) -> float:
         """q' [mm um / N] (ISO 6336-1 eq. for the minimum flexibility of a tooth pair)."""
-        C = ISO_Q
         n1, n2 = self.virtual_teeth
-        x1, x2 = self.x1, self.x2
-        return (
-            C[0]
-            + C[1] / n1
-            + C[2] / n2
-            + C[3] * x1
-            + C[4] * x1 / n1
-            + C[5] * x2
-            + C[6] * x2 / n2
-            + C[7] * x1**2
-            + C[8] * x2**2
-        )
+        return iso_flexibility(n1, n2, self.x1, self.x2)
 
     @property
     def basic_rack_factor(self) -> float:
@@ -306,6 +297,23 @@ class CylindricalPair:
             "centre_distance": self.centre_distance,
             **self.radii,
         }
+
+
+def iso_flexibility(zn1: float, zn2: float, x1: float, x2: float) -> float:
+    """ISO 6336-1 minimum flexibility of a tooth pair q' [mm um / N] from the virtual numbers of
+    teeth and the profile shifts (coefficients :data:`ISO_Q`)."""
+    C = ISO_Q
+    return (
+        C[0]
+        + C[1] / zn1
+        + C[2] / zn2
+        + C[3] * x1
+        + C[4] * x1 / zn1
+        + C[5] * x2
+        + C[6] * x2 / zn2
+        + C[7] * x1**2
+        + C[8] * x2**2
+    )
 
 
 def contact_length_fourier(eps_alpha: float, eps_beta: float, harmonics: int) -> np.ndarray:
