@@ -21,7 +21,7 @@ c'_th and c' (the q' polynomial, C_M = 0.8, C_B = 0.9 for h_fP = 1.4 m_n, cos(be
 eps_alpha and c_gamma_alpha, whose path of contact the TR evaluates from its tip diameters rounded
 to 0.01 mm (our exact tip circles give g_alpha 37.854 mm; the TR's rounded ones give 37.845 mm).
 The TR's q' uses the virtual numbers of teeth z / (cos^2(beta_b) cos(beta)); the approximation
-z / cos^3(beta) would be 0.16 % stiffer here (checked below, so the test can tell them apart).
+z / cos^3(beta) would be 0.17 % stiffer here (checked below, so the test can tell them apart).
 """
 
 import math
