@@ -159,6 +159,8 @@ def test_model_description_is_schema_valid_and_names_the_model(fmus, version):
         assert names[n].causality == "parameter" and names[n].variability == "fixed"
     assert [names[n].unit for n in ("x", "vx", "Fx", "viscosity", "speed")] == ["m", "m/s", "N", "Pa.s", "rad/s"]
     assert md.modelExchange is not None and md.coSimulation is not None
+    if version == 2:  # (fmpy misreads FMI 3's providesDirectionalDerivatives)
+        assert md.modelExchange.providesDirectionalDerivative and md.coSimulation.providesDirectionalDerivative
     assert md.numberOfContinuousStates == 0
     for word in ("short bearing", "Ocvirk", "pi-film", "3000 rpm", "static load", "e/c"):
         assert word in md.description
@@ -211,6 +213,52 @@ def test_jacobian_through_the_fmu_is_the_eight_coefficients(model, fmus, version
     K, C = s.coefficients(model.rotor_speeds(SPEED))
     np.testing.assert_allclose(-J[:, :2], K, rtol=0, atol=1e-6 * np.abs(K).max())
     np.testing.assert_allclose(-J[:, 2:], C, rtol=0, atol=1e-6 * np.abs(C).max())
+
+
+@pytest.mark.parametrize("version, kind", [(2, "ME"), (3, "CS")])
+def test_directional_derivatives_are_the_exact_jacobian(model, fmus, version, kind):
+    """The FMU's exact directional derivatives = journal_nonlinear.force_jacobian (the Python
+    analytic Jacobian) on the grid to 1e-10, and at zero input minus the eight coefficients."""
+    from bevelrotor.elements.bearings.journal_nonlinear import force_jacobian
+
+    b = Bearing(fmus[version], version, kind)
+    par = b.start
+    k = par["viscosity"] * par["radius"] * par["length"] ** 3 / par["clearance"] ** 2
+    unknowns = [b.vr[n] for n in OUTPUTS]
+    knowns = [b.vr[n] for n in INPUTS]
+
+    def jacobian():
+        cols = []
+        for j in range(4):
+            seed = [1.0 if i == j else 0.0 for i in range(4)]
+            if version == 2:
+                cols.append(b.fmu.getDirectionalDerivative(unknowns, knowns, seed))
+            else:
+                cols.append(b.fmu.getDirectionalDerivative(unknowns, knowns, seed, len(unknowns)))
+        return np.array(cols).T  # (5 outputs, 4 inputs)
+
+    for u in _grid(par)[::3]:
+        b.set(dict(zip(INPUTS, u)))
+        J = jacobian()
+        px, py = par["x0"] + u[0], par["y0"] + u[1]
+        _, _, jq, jv = force_jacobian(px, py, u[2], u[3], par["speed"], k, par["clearance"])
+        ref = np.hstack([np.array(jq), np.array(jv)])
+        scale = np.abs(ref[:, :2]).max(), np.abs(ref[:, 2:]).max()
+        for rows in (J[0:2], J[2:4]):  # perturbation and total force: the same derivatives
+            np.testing.assert_allclose(rows[:, :2], ref[:, :2], rtol=0, atol=1e-10 * scale[0])
+            np.testing.assert_allclose(rows[:, 2:], ref[:, 2:], rtol=0, atol=1e-10 * scale[1])
+        e = math.hypot(px, py)
+        if e > 0:
+            np.testing.assert_allclose(
+                J[4], [px / e / par["clearance"], py / e / par["clearance"], 0, 0], rtol=1e-14, atol=1e-3
+            )
+    b.set(dict(zip(INPUTS, (0.0, 0.0, 0.0, 0.0))))
+    J = jacobian()
+    b.close()
+    s = next(s for s in model.supports if s.node == NODE and s.kind == "journal")
+    K, C = s.coefficients(model.rotor_speeds(SPEED))
+    np.testing.assert_allclose(-J[:2, :2], K, rtol=0, atol=1e-9 * np.abs(K).max())
+    np.testing.assert_allclose(-J[:2, 2:], C, rtol=0, atol=1e-9 * np.abs(C).max())
 
 
 def test_fmu_force_is_the_python_integrations_bearing_force(model, fmus):

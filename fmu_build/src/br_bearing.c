@@ -18,8 +18,10 @@
  * journal at or outside the clearance (e/c >= 1: the film force is singular there, the model has
  * no contact) fails the call that asks for an output, and a Co-Simulation step taken with such
  * inputs, with a one-line reason; nothing returns NaN.
- * Parameters are fixed (settable before ExitInitializationMode) and checked there.  No FMU state,
- * no directional derivatives, no input derivatives (the modelDescription says so).
+ * Parameters are fixed (settable before ExitInitializationMode) and checked there.  Directional
+ * derivatives of the outputs with respect to the inputs are exact (the analytic Jacobian of
+ * journal_nonlinear.force_jacobian).  No FMU state, no input derivatives (the modelDescription
+ * says so).
  *
  * The instance data is the BrModel of br_instance.h (u: the four inputs); the parameters live in
  * a BrBearing the `sched` pointer (model-specific data) points to.  Uses libm (sqrt, atan2, sin,
@@ -125,6 +127,76 @@ static void film_force(const double *par, double x, double y, double vx, double 
     f_t = k * (a_s * i_ss + b_c * i_sc);
     *fx = f_r * cp - f_t * sp;
     *fy = f_r * sp + f_t * cp;
+}
+
+/* the exact Jacobian of the film force (journal_nonlinear.force_jacobian: the pressure
+ * differentiated under the integral on the fixed pi-film arc, four more integrals over
+ * (1 + eps cos)^4): jq = dF/d(x, y) [N/m], jv = dF/d(vx, vy) [N s/m], row-major 2 x 2 */
+static void film_jacobian(const double *par, double x, double y, double vx, double vy, double *jq, double *jv)
+{
+    const double c = par[P_CLEARANCE], w = par[P_SPEED];
+    const double e = hypot(x, y), eps = e / c;
+    double cp = 1.0, sp = 0.0, vr, vt, a_s, b_c, delta, q, sq, q2, beta, g1, g2, dg, s1, s2, c1, c2;
+    double ds2, i_ss, i_sc, i_cc, s13, s23, c13, c23, l_sss, l_ssc, l_scc, l_ccc, kc, hw;
+    double rt[2][4]; /* (rr, rt, tr, tt) of the position and velocity Jacobians in the e frame */
+    int k;
+    if (e > 0.0) {
+        cp = x / e;
+        sp = y / e;
+    }
+    vr = vx * cp + vy * sp;
+    vt = -vx * sp + vy * cp;
+    a_s = 0.5 * w * eps - vt / c;
+    b_c = -vr / c;
+    delta = atan2(b_c, a_s);
+    q = 1.0 - eps * eps;
+    sq = sqrt(q);
+    q2 = q * q;
+    beta = eps / (1.0 + sq);
+    g1 = sommerfeld_angle(-delta, beta);
+    g2 = sommerfeld_angle(BR_PI - delta, beta);
+    dg = fmod(g2 - g1, 2.0 * BR_PI);
+    if (dg < 0.0) dg += 2.0 * BR_PI;
+    g2 = g1 + dg;
+    s1 = sin(g1);
+    s2 = sin(g2);
+    c1 = cos(g1);
+    c2 = cos(g2);
+    dg = g2 - g1;
+    ds2 = 0.5 * (s2 * c2 - s1 * c1);
+    i_ss = (0.5 * dg - ds2) / (q * sq);
+    i_sc = (0.5 * (s2 * s2 - s1 * s1) + eps * (c2 - c1)) / q2;
+    i_cc = (0.5 * dg + ds2 - 2.0 * eps * (s2 - s1) + eps * eps * dg) / (q2 * sq);
+    s13 = s1 * s1 * s1;
+    s23 = s2 * s2 * s2;
+    c13 = c1 * c1 * c1;
+    c23 = c2 * c2 * c2;
+    l_sss = (-(c2 - c1) + (c23 - c13) / 3.0) / q2;
+    l_ssc = ((s23 - s13) / 3.0 - eps * (0.5 * dg - ds2)) / (q2 * sq);
+    l_scc = (-((c2 - eps) * (c2 - eps) * (c2 - eps) - (c1 - eps) * (c1 - eps) * (c1 - eps)) / 3.0) / (q2 * q);
+    l_ccc = ((s2 - s1) - (s23 - s13) / 3.0 - 3.0 * eps * (0.5 * dg + ds2) + 3.0 * eps * eps * (s2 - s1) -
+             eps * eps * eps * dg) /
+            (q2 * q * sq);
+    kc = par[P_VISCOSITY] * par[P_RADIUS] * par[P_LENGTH] * par[P_LENGTH] * par[P_LENGTH] / (c * c) / c;
+    hw = 0.5 * w;
+    rt[0][0] = kc * (hw * i_sc - 3.0 * (a_s * l_scc + b_c * l_ccc));
+    rt[0][1] = kc * (-hw * i_cc - 3.0 * (a_s * l_ssc + b_c * l_scc));
+    rt[0][2] = kc * (hw * i_ss - 3.0 * (a_s * l_ssc + b_c * l_scc));
+    rt[0][3] = kc * (-hw * i_sc - 3.0 * (a_s * l_sss + b_c * l_ssc));
+    rt[1][0] = -kc * i_cc;
+    rt[1][1] = -kc * i_sc;
+    rt[1][2] = -kc * i_sc;
+    rt[1][3] = -kc * i_ss;
+    for (k = 0; k < 2; ++k) { /* T J T^T, T = [[cp, -sp], [sp, cp]] (columns e_r, e_t) */
+        const double *j = rt[k];
+        const double a = cp * j[0] - sp * j[2], b = cp * j[1] - sp * j[3];
+        const double cc = sp * j[0] + cp * j[2], d = sp * j[1] + cp * j[3];
+        double *o = k ? jv : jq;
+        o[0] = a * cp - b * sp;
+        o[1] = a * sp + b * cp;
+        o[2] = cc * cp - d * sp;
+        o[3] = cc * sp + d * cp;
+    }
 }
 
 /* the parameters make a bearing: positive finite geometry, the equilibrium inside the clearance */
@@ -503,13 +575,44 @@ int br_directional_derivative(BrModel *m, const char *fn, const unsigned *unknow
                               const unsigned *knowns, size_t nKnown, const double *seed,
                               double *sensitivity)
 {
-    (void)unknowns;
-    (void)nUnknown;
-    (void)knowns;
-    (void)nKnown;
-    (void)seed;
-    (void)sensitivity;
-    return br_fail(m, "%s: not provided by the bearing FMU (providesDirectionalDerivative = false)", fn);
+    /* d(outputs)/d(inputs) at the current inputs, exact: J = [jq jv] for Fx, Fy and the totals
+     * (the static force is a constant), d(e/c)/d(x, y) = (x0 + x, y0 + y) / (e c) (0 at e = 0,
+     * where e/c has no derivative) */
+    const double *par = bearing(m)->par;
+    double y[MODEL_NY], jq[4], jv[4], row[MODEL_NY][MODEL_NU], px, py, e;
+    size_t i, k;
+    for (k = 0; k < nKnown; ++k) {
+        if (br_check_vr(m, fn, knowns[k])) return 1;
+        if ((m->hasTimeVar && knowns[k] == (unsigned)MODEL_VR_TIME) || MODEL_VR_KIND[knowns[k]] != BR_VR_INPUT)
+            return br_fail(m, "%s: known '%s' (vr %u) is not an input", fn, br_vr_name(knowns[k]), knowns[k]);
+        if (!is_finite(seed[k]))
+            return br_fail(m, "%s: seed %g for '%s' is not finite", fn, seed[k], br_vr_name(knowns[k]));
+    }
+    for (i = 0; i < nUnknown; ++i) {
+        if (br_check_vr(m, fn, unknowns[i])) return 1;
+        if ((m->hasTimeVar && unknowns[i] == (unsigned)MODEL_VR_TIME) || MODEL_VR_KIND[unknowns[i]] != BR_VR_OUTPUT)
+            return br_fail(m, "%s: unknown '%s' (vr %u) is not an output", fn, br_vr_name(unknowns[i]), unknowns[i]);
+    }
+    if (outputs(m, fn, y)) return 1; /* the same checks as the outputs: e/c < 1, parameters */
+    px = par[P_X0] + m->u[U_X];
+    py = par[P_Y0] + m->u[U_Y];
+    film_jacobian(par, px, py, m->u[U_VX], m->u[U_VY], jq, jv);
+    for (i = 0; i < 2; ++i) {
+        for (k = 0; k < 2; ++k) {
+            row[Y_FX + i][k] = row[Y_FX_TOTAL + i][k] = jq[2 * i + k];
+            row[Y_FX + i][2 + k] = row[Y_FX_TOTAL + i][2 + k] = jv[2 * i + k];
+        }
+    }
+    e = hypot(px, py);
+    row[Y_ECC][0] = e > 0.0 ? px / (e * par[P_CLEARANCE]) : 0.0;
+    row[Y_ECC][1] = e > 0.0 ? py / (e * par[P_CLEARANCE]) : 0.0;
+    row[Y_ECC][2] = row[Y_ECC][3] = 0.0;
+    for (i = 0; i < nUnknown; ++i) {
+        double sum = 0.0;
+        for (k = 0; k < nKnown; ++k) sum += row[MODEL_VR_INDEX[unknowns[i]]][MODEL_VR_INDEX[knowns[k]]] * seed[k];
+        sensitivity[i] = sum;
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------------- */

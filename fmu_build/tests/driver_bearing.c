@@ -8,7 +8,8 @@
  * the film force against an INDEPENDENT reference (the pi-film pressure integrated numerically,
  * P = mu L^3 max(-G, 0) / h^3, G = (Omega/2) dh/dtheta + dh/dt, F = -R int P (cos, sin) dtheta,
  * no closed form) on positions up to e/c = 0.95 with squeeze and whirl velocities; zero input ->
- * exactly zero perturbation force; CS steps leave the outputs unchanged; e/c >= 1, NaN inputs,
+ * exactly zero perturbation force; directional derivatives against central differences of the
+ * outputs; CS steps leave the outputs unchanged; e/c >= 1, NaN inputs,
  * unknown value references, NULL arrays, output/parameter writes at the wrong time, steps that
  * do not advance, FMU-state calls: each an error status with a log message; a wrong GUID is
  * refused; two instances do not share inputs.  Exits 0 if every check passed.  Meant to run
@@ -88,6 +89,7 @@ typedef struct {
     fmi2GetFMUstateTYPE *GetState;
     fmi2GetDerivativesTYPE *GetDx;
     fmi2EnterContinuousTimeModeTYPE *EnterCont;
+    fmi2GetDirectionalDerivativeTYPE *DirDer;
 } Api;
 #else
 #include "fmi3FunctionTypes.h"
@@ -116,6 +118,7 @@ typedef struct {
     fmi3GetFMUStateTYPE *GetState;
     fmi3GetContinuousStateDerivativesTYPE *GetDx;
     fmi3EnterContinuousTimeModeTYPE *EnterCont;
+    fmi3GetDirectionalDerivativeTYPE *DirDer;
 } Api;
 #endif
 
@@ -149,6 +152,7 @@ static int load_api(void *lib)
     LOAD(GetState, "fmi2GetFMUstate");
     LOAD(GetDx, "fmi2GetDerivatives");
     LOAD(EnterCont, "fmi2EnterContinuousTimeMode");
+    LOAD(DirDer, "fmi2GetDirectionalDerivative");
     return g_failures == 0;
 }
 static Inst inst(int cs, const char *guid)
@@ -180,6 +184,7 @@ static int load_api(void *lib)
     LOAD(GetState, "fmi3GetFMUState");
     LOAD(GetDx, "fmi3GetContinuousStateDerivatives");
     LOAD(EnterCont, "fmi3EnterContinuousTimeMode");
+    LOAD(DirDer, "fmi3GetDirectionalDerivative");
     return g_failures == 0;
 }
 static Inst inst(int cs, const char *guid)
@@ -202,9 +207,11 @@ static int get_state(Inst c)
 #endif
 
 #if MODEL_FMI_VERSION == 2
+#define DIRDER(c, un, nu, kn, nk, seed, out) api.DirDer((c), (un), (nu), (kn), (nk), (seed), (out))
 #define SETN(c, vr, n, v) api.Set((c), (vr), (n), (v))
 #define GETN(c, vr, n, v) api.Get((c), (vr), (n), (v))
 #else
+#define DIRDER(c, un, nu, kn, nk, seed, out) api.DirDer((c), (un), (nu), (kn), (nk), (seed), (nk), (out), (nu))
 #define SETN(c, vr, n, v) api.Set((c), (vr), (n), (v), (n))
 #define GETN(c, vr, n, v) api.Get((c), (vr), (n), (v), (n))
 #endif
@@ -219,6 +226,36 @@ static int get_outputs(Inst c, double *y)
 {
     const Vr vr[5] = {VR_FX, VR_FY, VR_FXT, VR_FYT, VR_ECC};
     return (int)GETN(c, vr, 5, y);
+}
+
+/* directional derivatives vs central differences of the outputs at the inputs u */
+static void check_derivatives(Inst c, const double *u)
+{
+    const Vr un[5] = {VR_FX, VR_FY, VR_FXT, VR_FYT, VR_ECC}, kn[4] = {VR_X, VR_Y, VR_VX, VR_VY};
+    const double step[4] = {1e-6 * P[2], 1e-6 * P[2], 1e-6 * P[2] * fabs(P[4]), 1e-6 * P[2] * fabs(P[4])};
+    double d[5], yp[5], ym[5], up[4], seed[4], worst = 0.0, scale[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+    double dd[4][5], fd[4][5];
+    int j, i;
+    for (j = 0; j < 4; ++j) {
+        memcpy(up, u, sizeof(up));
+        up[j] = u[j] + step[j];
+        CHECK(set_inputs(c, up) == ST_OK && get_outputs(c, yp) == ST_OK, "outputs +");
+        up[j] = u[j] - step[j];
+        CHECK(set_inputs(c, up) == ST_OK && get_outputs(c, ym) == ST_OK, "outputs -");
+        CHECK(set_inputs(c, u) == ST_OK, "inputs");
+        for (i = 0; i < 4; ++i) seed[i] = i == j ? 1.0 : 0.0;
+        CHECK(DIRDER(c, un, 5, kn, 4, seed, d) == ST_OK, "directional derivative");
+        for (i = 0; i < 5; ++i) {
+            dd[j][i] = d[i];
+            fd[j][i] = (yp[i] - ym[i]) / (2.0 * step[j]);
+            if (fabs(fd[j][i]) * step[j] > scale[i]) scale[i] = fabs(fd[j][i]) * step[j];
+        }
+    }
+    for (j = 0; j < 4; ++j)
+        for (i = 0; i < 5; ++i)
+            if (scale[i] > 0.0 && fabs(dd[j][i] - fd[j][i]) * step[j] / scale[i] > worst)
+                worst = fabs(dd[j][i] - fd[j][i]) * step[j] / scale[i];
+    CHECK(worst < 1e-6, "directional derivatives vs central differences: %.3g relative", worst);
 }
 
 static Inst ready(int cs)
@@ -264,6 +301,16 @@ static void test_force(int cs)
             }
         }
     }
+    /* (the last grid state, a half-speed whirl, has G = 0 everywhere: no pressure, and the force is
+     * not differentiable there) a state at e/c ~ 0.8 with squeeze and whirl, then the equilibrium */
+    u[0] = -0.3 * c0;
+    u[1] = -0.5 * c0;
+    u[2] = 0.2 * c0 * w;
+    u[3] = -0.1 * c0 * w;
+    check_derivatives(c, u);
+    u[0] = u[1] = u[2] = u[3] = 0.0;
+    check_derivatives(c, u);
+    CHECK(set_inputs(c, u) == ST_OK && get_outputs(c, y) == ST_OK, "outputs at zero input");
     CHECK(worst < 1e-8, "%s: film force vs the quadrature of the pressure: %.3g relative", cs ? "CS" : "ME", worst);
     printf("  %s: film force vs quadrature: worst %.3g relative\n", cs ? "CS" : "ME", worst);
     if (cs) { /* a step only advances time */
@@ -295,6 +342,12 @@ static void test_errors(int cs)
     EXPECT_ERROR(GETN(c, &bad, 1, y), "unknown value reference");
     EXPECT_ERROR(GETN(c, &out, 1, (double *)NULL), "NULL value array");
     EXPECT_ERROR(get_state(c), "FMU state (not supported)");
+    {
+        const Vr un = VR_FX, kn = VR_C;
+        double seed = 1.0, d;
+        EXPECT_ERROR(DIRDER(c, &un, 1, &kn, 1, &seed, &d), "directional derivative w.r.t. a parameter");
+        EXPECT_ERROR(DIRDER(c, &kn, 1, &un, 1, &seed, &d), "directional derivative of a parameter");
+    }
     u[0] = P[2] - P[5]; /* e/c = 1 exactly */
     u[1] = -P[6];
     CHECK(set_inputs(c, u) == ST_OK, "set inputs at the clearance");

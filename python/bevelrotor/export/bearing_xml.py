@@ -13,7 +13,8 @@ table from the generated header):
 
 Model structure: every output depends on its inputs nonlinearly (``dependenciesKind="dependent"``):
 the forces on all four inputs, ``eccentricity_ratio`` on ``x``, ``y`` only. No states, no event
-indicators; no FMU state, no directional derivatives (declared false).
+indicators; exact directional derivatives of the outputs with respect to the inputs; no FMU state
+(declared false).
 """
 
 from __future__ import annotations
@@ -105,7 +106,7 @@ def render_model_description(desc, guid: str, fmi_version: int) -> str:
             "canNotUseMemoryManagementFunctions": "false",
             "canGetAndSetFMUstate": "false",
             "canSerializeFMUstate": "false",
-            "providesDirectionalDerivative": "false",
+            "providesDirectionalDerivative": "true",
         }
         me = ET.SubElement(root, "ModelExchange", {**common, "completedIntegratorStepNotNeeded": "true"})
         cs_extra = {
@@ -124,7 +125,7 @@ def render_model_description(desc, guid: str, fmi_version: int) -> str:
             "modelIdentifier": desc.name,
             "canGetAndSetFMUState": "false",
             "canSerializeFMUState": "false",
-            "providesDirectionalDerivatives": "false",
+            "providesDirectionalDerivatives": "true",
         }
         ET.SubElement(root, "ModelExchange", {**common, "needsCompletedIntegratorStep": "false"})
         cs3 = {
