@@ -47,8 +47,7 @@ def export_model(args, sc, model, speed):
     from bevelrotor.export.statespace import from_scenario
 
     fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
-    ms, mf = getattr(args, "mesh_steps", None), {"modelica": args.modelica, "ssp": getattr(args, "ssp", None)}
-    pk = {"periodic": mesh_fmu.fmu_carries_mesh(model, fc, **mf, mesh_steps=ms), "mesh_steps": ms}
+    pk = mesh_fmu.export_options(model, fc, args)  # a periodic mesh: the FMU only
     lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None, **pk)
     info = {"states_full": lm.nx}
     if fc is not None:
@@ -541,7 +540,9 @@ def register(sub):
     sp.add_argument("--set", action="append", metavar="KEY=VALUE")
     sp.add_argument("--force", action="store_true", help="overwrite existing files")
     sp.add_argument("--json", action="store_true")
-    sp.set_defaults(func=cmd_export)
+    from bevelrotor.cli.export_bearing import add_arguments  # --bearing-fmu NODE (issue 17): dispatches there
+
+    add_arguments(sp, cmd_export)
 
     sp = sub.add_parser("simulate", help="time-domain run of the torque of eq. (18) through the FMU")
     sp.add_argument("source", help="scenario .toml or an exported .fmu")

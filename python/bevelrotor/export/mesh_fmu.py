@@ -181,3 +181,11 @@ def fmu_carries_mesh(model, fc=None, *, modelica=None, ssp=None, mesh_steps=None
             "(the mesh acts on the full coordinates): export the full model"
         )
     return True
+
+
+def export_options(model, fc, args) -> dict:
+    """``from_scenario`` keywords for the export command's options (``args.modelica``, ``args.ssp``,
+    ``args.mesh_steps``; read with getattr, any object will do): see :func:`fmu_carries_mesh`."""
+    ms = getattr(args, "mesh_steps", None)
+    kw = {"modelica": getattr(args, "modelica", None), "ssp": getattr(args, "ssp", None), "mesh_steps": ms}
+    return {"periodic": fmu_carries_mesh(model, fc, **kw), "mesh_steps": ms}
