@@ -46,8 +46,7 @@ def export_model(args, sc, model, speed):
     from bevelrotor.export import mesh_fmu, reduce
     from bevelrotor.export.statespace import from_scenario
 
-    fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
-    pk = mesh_fmu.export_options(model, fc, args)  # a periodic mesh: the FMU only
+    fc, pk = mesh_fmu.export_options(sc, model, args)  # --max-frequency; a periodic mesh: the FMU only
     lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None, **pk)
     info = {"states_full": lm.nx}
     if fc is not None:

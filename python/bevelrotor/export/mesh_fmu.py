@@ -183,9 +183,13 @@ def fmu_carries_mesh(model, fc=None, *, modelica=None, ssp=None, mesh_steps=None
     return True
 
 
-def export_options(model, fc, args) -> dict:
-    """``from_scenario`` keywords for the export command's options (``args.modelica``, ``args.ssp``,
-    ``args.mesh_steps``; read with getattr, any object will do): see :func:`fmu_carries_mesh`."""
+def export_options(sc, model, args) -> tuple:
+    """(fc, keywords) of the export command's options: ``fc`` the reduction cut-off [Hz]
+    (``args.max_frequency``, else the scenario's ``[export] max_frequency``, else None) and the
+    ``from_scenario`` keywords of a periodic mesh (``args.modelica``, ``args.ssp``,
+    ``args.mesh_steps``; read with getattr): see :func:`fmu_carries_mesh`."""
+    fc = getattr(args, "max_frequency", None)
+    fc = fc if fc is not None else (getattr(sc, "export", None) or {}).get("max_frequency")
     ms = getattr(args, "mesh_steps", None)
     kw = {"modelica": getattr(args, "modelica", None), "ssp": getattr(args, "ssp", None), "mesh_steps": ms}
-    return {"periodic": fmu_carries_mesh(model, fc, **kw), "mesh_steps": ms}
+    return fc, {"periodic": fmu_carries_mesh(model, fc, **kw), "mesh_steps": ms}
