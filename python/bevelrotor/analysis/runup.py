@@ -296,6 +296,7 @@ def simulate(
     decimate: int = 1,
     refreeze: int = REFREEZE,
     progress=None,
+    mean_mesh_ok: bool = False,
 ) -> RunupResult:
     """Integrate the run-up from rest (or ``x0``) over the profile (or ``duration`` [s]).
 
@@ -317,12 +318,15 @@ def simulate(
         use each step's own midpoint.
     decimate : int
         Keep every ``decimate``-th sample in the returned time series (envelopes use all).
+    mean_mesh_ok : bool
+        Accept a ``[meshes.periodic]`` table (integrated as its mean mesh): only for a table that
+        changes nothing (:func:`bevelrotor.analysis.mesh_runup.is_mean_mesh`).
     """
     for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None:  # issue 18: not in the run-up yet, never silently constant
+        if getattr(m, "periodic", None) is not None and not mean_mesh_ok:  # never silently constant
             raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: the run-up has no periodic mesh (not "
-                "implemented): remove the table for the mean mesh, or use simulate --master newmark"
+                f"{model.locate(('meshes', i, 'periodic'))}: this integrator has no periodic mesh: "
+                "use analysis.mesh_runup.runup_result (the runup command does)"
             )
     T = profile.duration if duration is None else float(duration)
     if not (step > 0 and math.isfinite(step)):

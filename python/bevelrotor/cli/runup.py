@@ -84,7 +84,23 @@ def cmd_runup(args):
 
     extra = [n for n in clearance.bearing_nodes(model) if n not in nodes]  # e/c of every oil-film bearing
     start = None if args.from_rest else "orbit"
-    if args.bearings == "nonlinear":
+    from bevelrotor.analysis import mesh_transient
+
+    if mesh_transient.has_periodic_mesh(model):  # k(tau), e(tau), backlash: Newmark with the mesh (issue 18)
+        from bevelrotor.analysis import mesh_runup
+
+        res = mesh_runup.runup_result(
+            model,
+            prof,
+            loads,
+            nodes + extra,
+            step=args.step,
+            x0=start,
+            decimate=args.decimate,
+            progress=pr,
+            bearings=args.bearings,
+        )
+    elif args.bearings == "nonlinear":
         from bevelrotor.analysis import nonlinear_bearings as nb
 
         res = nb.runup_result(
@@ -159,6 +175,7 @@ def cmd_runup(args):
                 critical_rpm=crit,
                 title=f"{sc.name}: {args.excitation} run-up",
                 clearance=(gaps, clearance.LINEAR_LIMIT),
+                mesh=res.info.get("mesh", {}).get("envelope"),
             ),
         )
         data["critical_speeds_rpm"] = crit
@@ -196,6 +213,12 @@ def cmd_runup(args):
     text += "\nlateral peaks (rpm): " + "; ".join(
         f"node {k}: {', '.join(f'{p:.0f}' for p in v) or '-'}" for k, v in peaks.items()
     )
+    mi = res.info.get("mesh")
+    if mi and "dte_max_m" in mi:
+        text += (
+            f"\nmesh {mi['mesh']}: largest dynamic transmission error {mi['dte_max_m'] * 1e6:.4g} um, mesh force "
+            f"{mi['mesh_force_max_N']:.4g} N, contact loss {100 * mi['contact_loss_fraction']:.3g} % of the time"
+        )
     _emit(args, data, text)
 
 

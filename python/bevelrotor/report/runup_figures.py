@@ -26,6 +26,7 @@ def runup_figure(
     bearing_names=None,
     formats=None,
     clearance=None,
+    mesh=None,
 ) -> FigureResult:
     """Envelope of each output against speed for a :class:`~bevelrotor.analysis.runup.RunupResult`.
 
@@ -42,6 +43,10 @@ def runup_figure(
         {node: static film gap [m] per envelope cycle} of the oil-film bearing nodes and the
         linearity limit: drawn on the lateral panels, speeds beyond the limit shaded red
         (:mod:`bevelrotor.report.clearance_figures`).
+    mesh : dict, optional
+        A periodic mesh's per-cycle envelope (``speed_rpm``, ``dte_m``, ``mesh_force_N``, as
+        ``info["mesh"]["envelope"]`` of :func:`bevelrotor.analysis.mesh_runup.runup_result`): a fourth
+        row with the dynamic transmission error and the mesh force.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -50,7 +55,7 @@ def runup_figure(
     FigureCanvasAgg(fig)
     nodes = result.nodes
     env = result.envelope
-    axes = fig.subplots(3, len(nodes), squeeze=False, sharex=True)
+    axes = fig.subplots(3 + (mesh is not None), len(nodes), squeeze=False, sharex=True)
     rpm = np.asarray(env["speed"]) / RPM
     names = bearing_names or [f"node {n}" for n in nodes]
     kinds = [("lateral", 1e3, "lateral (mm)"), ("axial", 1e3, "axial (mm)"), ("torsional", 1.0, "torsional (rad)")]
@@ -94,9 +99,27 @@ def runup_figure(
             if threshold_rpm is not None and rpm.size and threshold_rpm < rpm.max():
                 ax.axvspan(threshold_rpm, rpm.max(), color="#ff7f0e", alpha=0.08, lw=0)
             amplitude_panel(ax, ki, j, names[j], ylabel, "rotor-1 speed (rpm)", plotted=plotted)
+    if mesh is not None:
+        _mesh_row(axes[3], mesh, data)
     axes[0][0].legend(fontsize=8, loc="best")
     sub = "dotted: critical speeds" + ("; shaded: above the stability threshold" if threshold_rpm else "")
     if data.get("clearance"):
         sub += "; grey: static film gap, dashed: linear limit, red: linear film model out of range"
     fig.suptitle((title or "run-up: amplitude envelope against speed") + f"\n{sub}", fontsize=11)
     return FigureResult("runup", fig, data, save(fig, path, formats))
+
+
+def _mesh_row(row, mesh, data):
+    """DTE (half peak-to-peak per cycle, um) and the largest mesh force (N) against speed."""
+    rpm = np.asarray(mesh["speed_rpm"])
+    cols = [("dte_m", 1e6, "DTE (um, half p-p)"), ("mesh_force_N", 1.0, "mesh force (N, max)")]
+    for j, ax in enumerate(row):
+        if j >= len(cols):
+            ax.set_axis_off()
+            continue
+        key, scale, label = cols[j]
+        ax.plot(rpm, np.asarray(mesh[key]) * scale, "-", color="#2ca02c", lw=1.0)
+        ax.set_ylabel(label)
+        ax.set_xlabel("rotor-1 speed (rpm)")
+        ax.grid(True, alpha=0.3)
+    data["mesh"] = {k: np.asarray(mesh[k]) for k in ("speed_rpm", "dte_m", "mesh_force_N")}
