@@ -261,8 +261,8 @@ def run(
     for i, (m, _) in enumerate(model.meshes):
         if getattr(m, "periodic", None) is not None:  # issue 18's k(t) is not in this stepper: never silently constant
             raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: nonlinear bearings with a periodic mesh are not "
-                "implemented: remove the table for the mean mesh, or use linear bearings"
+                f"{model.locate(('meshes', i, 'periodic'))}: this stepper has no periodic mesh: use "
+                "analysis.mesh_runup.run(..., bearings='nonlinear') (runup and simulate do)"
             )
     T = profile.duration if duration is None else float(duration)
     if not (step > 0 and math.isfinite(step)):
@@ -386,13 +386,26 @@ def cycle_max(r, loads):
 
 
 def fixed_speed(
-    sc, model, speed, duration, step, *, excitation="torque", amplitude=None, from_rest=False, progress=None
+    sc,
+    model,
+    speed,
+    duration,
+    step,
+    *,
+    excitation="torque",
+    amplitude=None,
+    from_rest=False,
+    progress=None,
+    runner=None,
 ):
     """``simulate --master newmark --bearings nonlinear``: the scenario's excitation at one speed.
 
     Returns (t [s], outputs {port name: series} -- ``n<node>_x/_y/_z/_theta`` of
     ``analysis.outputs`` and of every journal bearing node, plus ``n<node>_ecc`` (e/c) per journal
-    --, info {``input``, ``amplitude``, ``omega``, ``max_eccentricity_ratio``}).
+    --, info {``input``, ``amplitude``, ``omega``, ``max_eccentricity_ratio``}). ``runner``: the
+    run function (default :func:`run`; :func:`bevelrotor.analysis.mesh_runup.run` with
+    ``bearings="nonlinear"`` for a periodic mesh, whose ``mesh<i>_dte`` / ``mesh<i>_force`` series
+    [m, N] and ``mesh`` summary are added).
     """
     from bevelrotor.analysis import runup as ru
     from bevelrotor.export.ports import ident
@@ -411,17 +424,18 @@ def fixed_speed(
     jn = [s.node for s in model.supports if s.kind == "journal"]
     nodes = list(dict.fromkeys(list(sc.analysis["outputs"]) + jn))
     prof = ru.SpeedProfile.constant(speed, duration)
-    r = run(model, prof, loads, nodes, step=step, x0=None if from_rest else "orbit", progress=progress)
+    r = (runner or run)(model, prof, loads, nodes, step=step, x0=None if from_rest else "orbit", progress=progress)
     outs = {f"n{ident(nd)}_{d}": r["Y"][:, i] for i, (nd, d) in enumerate(r["keys"])}
     for j, nd in enumerate(r["bearing_nodes"]):
         outs[f"n{ident(nd)}_ecc"] = r["ecc"][:, j]
-    return (
-        r["time"],
-        outs,
-        {
-            "input": name,
-            "amplitude": M0,
-            "omega": omega,
-            "max_eccentricity_ratio": dict(zip(r["bearing_nodes"], r["info"]["max_eccentricity_ratio"])),
-        },
-    )
+    info = {
+        "input": name,
+        "amplitude": M0,
+        "omega": omega,
+        "max_eccentricity_ratio": dict(zip(r["bearing_nodes"], r["info"]["max_eccentricity_ratio"])),
+    }
+    if "mesh" in r:
+        i = r["mesh"]["mesh"]
+        outs[f"mesh{i}_dte"], outs[f"mesh{i}_force"] = r["dte"], r["mesh_force"]
+        info["mesh"] = r["mesh"]
+    return r["time"], outs, info

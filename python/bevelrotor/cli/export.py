@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import sys
@@ -225,13 +226,11 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
-        from bevelrotor.analysis import mesh_transient
+        from bevelrotor.analysis import mesh_runup, mesh_transient
 
-        if mesh_transient.has_periodic_mesh(model):
-            raise BevelRotorError(
-                "--bearings nonlinear: not with a periodic mesh (meshes.N.periodic) yet; "
-                "integrate one of the two nonlinearities at a time"
-            )
+        runner = None
+        if mesh_transient.has_periodic_mesh(model):  # the mesh and the journals in one Newton step
+            runner = functools.partial(mesh_runup.run, bearings="nonlinear")
         pr = Progress("simulate", int(round(args.duration / args.step)), quiet=args.quiet or args.json)
         with _located(args.scenario):
             t, outs, info = fixed_speed(
@@ -244,9 +243,10 @@ def cmd_simulate(args):
                 amplitude=args.amplitude,
                 from_rest=args.from_rest,
                 progress=pr,
+                runner=runner,
             )
         pr.close()
-        run = Run(t, outs, "newmark, nonlinear journal bearings")
+        run = Run(t, outs, "newmark, nonlinear journal bearings" + (", periodic mesh" if runner else ""))
         u_name, M0, omega = info["input"], info["amplitude"], info["omega"]
         x0 = None if args.from_rest else {}
     elif args.master in ("newmark", "exact", "auto"):
