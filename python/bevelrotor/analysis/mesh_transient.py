@@ -13,8 +13,17 @@ variant g_s = eps [softplus((d - b) / eps) - softplus(-(d + b) / eps)] (C-infini
 -> the dead zone as eps -> 0).
 
 Newmark's average acceleration (beta = 1/4, gamma = 1/2) as in
-:mod:`bevelrotor.analysis.transient`; the mesh term is solved per step by Newton on the new
-acceleration with the Jacobian S + beta h^2 (k(t) g'(d) - k0) w w^T, S the constant iteration
+:mod:`bevelrotor.analysis.transient`, or its HHT-alpha variant (alpha in [-1/3, 0], beta =
+(1 - alpha)^2 / 4, gamma = 1/2 - alpha) with the mesh force N(q, t) = (k(t) g(w . q - e(t)) -
+k0 w . q) w weighted as an internal force, like D v + K q:
+
+    M a_n+1 + (1 + alpha) (D v + K q + N(q, t))_n+1 - alpha (D v + K q + N(q, t))_n
+        = (1 + alpha) f_n+1 - alpha f_n
+
+(the standard nonlinear HHT form: consistent, second order, alpha = 0 is Newmark; its numerical
+damping acts on the linear and the mesh stiffness alike). The mesh term is solved per step by
+Newton on the new acceleration with the Jacobian S + (1 + alpha) beta h^2 (k(t) g'(d) - k0) w w^T,
+S the constant iteration
 matrix of the linear part (factored once, dense or banded): a rank-one change, applied by
 Sherman-Morrison with z = S^-1 w. Without backlash one Newton step is exact. This module is a
 separate integrator (a hook for ``simulate --master newmark`` on scenarios with a periodic
@@ -101,12 +110,14 @@ def integrate(
     progress=None,
     tol: float = 1e-12,
     max_iter: int = 50,
+    alpha: float = 0.0,
 ) -> MeshRun:
     """Integrate the train at rotor-1 speed ``speed`` [rad/s] with the periodic mesh ``pm``.
 
     Parameters as :func:`bevelrotor.analysis.transient.integrate`, plus ``backlash`` 2 b [m]
-    (total clearance along the line of action, >= 0) and ``smoothing`` eps [m] (0: the hard
-    dead zone).
+    (total clearance along the line of action, >= 0), ``smoothing`` eps [m] (0: the hard
+    dead zone) and the HHT ``alpha`` in [-1/3, 0] (module notes: the mesh force is weighted
+    like the linear internal forces, (1 + alpha) at t_n+1 and -alpha at t_n).
     """
     from bevelrotor.export.output_rows import input_matrix, output_rows
 
@@ -114,12 +125,15 @@ def integrate(
         raise BevelRotorError(f"step {step:g} s, duration {duration:g} s: both must be finite and > 0")
     if not (np.isfinite(backlash) and backlash >= 0):
         raise BevelRotorError(f"backlash {backlash!r}: must be >= 0 [m]")
+    if not (np.isfinite(alpha) and -1.0 / 3.0 - 1e-12 <= alpha <= 0.0):
+        raise BevelRotorError(f"alpha {alpha:g}: the HHT parameter must lie in [-1/3, 0]")
     nsteps = int(round(duration / step))
     h = float(step)
-    beta, gamma = 0.25, 0.5
+    beta, gamma = (1 - alpha) ** 2 / 4.0, 0.5 - alpha
+    ap = 1.0 + alpha
     from bevelrotor.analysis.transient import _operators  # the same factorisation as the linear stepper
 
-    solve, D, K, M = _operators(model, speed, gamma * h, beta * h * h)
+    solve, D, K, M = _operators(model, speed, ap * gamma * h, ap * beta * h * h)
     w = reduced_vector(model, pm)
     z = solve(w)
     wz = float(w @ z)
@@ -159,21 +173,25 @@ def integrate(
     Y[0], dte[0], force[0] = rows.evaluate(q, v, a, U[0]), w @ q, fm
     row, report = 1, max(1, nsteps // 100)
     c2 = beta * h * h
+    fprev, nprev = f, fm - k0 * (w @ q)  # the t_n terms of the HHT average (alpha != 0)
     for j in range(1, nsteps + 1):
         f = Br @ U[j]
         qp = q + h * v + (0.5 - beta) * h * h * a  # predictors: q = qp + c2 a_new, v = vp + gamma h a_new
         vp = v + (1 - gamma) * h * a
-        rhs_lin = f - D @ vp - K @ qp
+        rhs_lin = ap * (f - D @ vp - K @ qp)
+        if alpha:
+            rhs_lin += -alpha * fprev + alpha * (D @ v + K @ q + nprev * w)
         an = a.copy()
         scale = max(np.abs(qp).max() / (h * h), np.abs(vp).max() / h, np.abs(a).max(), 1e-300)
         for _ in range(max_iter):
             qn = qp + c2 * an
             fm, dfm = mesh(qn, j)
-            # residual of M a + D v + K q - k0 (w.q) w + fm w = f, with S a = rhs the linear part
-            res = rhs_lin + (k0 * (w @ qn) - fm) * w - (M @ an + gamma * h * (D @ an) + c2 * (K @ an))
-            # Newton: (S + c2 (dfm - k0) w w^T) da = res
+            # residual of M a + D v + K q - k0 (w.q) w + fm w = f (HHT: the internal forces at
+            # t_n+alpha), with S a = rhs the linear part
+            res = rhs_lin + ap * (k0 * (w @ qn) - fm) * w - (M @ an + ap * (gamma * h * (D @ an) + c2 * (K @ an)))
+            # Newton: (S + (1 + alpha) c2 (dfm - k0) w w^T) da = res
             y = solve(res)
-            s = c2 * (dfm - k0)
+            s = ap * c2 * (dfm - k0)
             da = y - (s * (w @ y) / (1 + s * wz)) * z
             an = an + da
             if hb <= 0.0:
@@ -191,13 +209,15 @@ def integrate(
                 "shorten the step or give a smoothing width"
             )
         q, v, a = qp + c2 * an, vp + gamma * h * an, an
+        if alpha:
+            fprev, nprev = f, mesh(q, j)[0] - k0 * (w @ q)
         if j % dec == 0:
             fm, _ = mesh(q, j)
             Y[row], dte[row], force[row] = rows.evaluate(q, v, a, U[j]), w @ q, fm
             row += 1
         if progress and j % report == 0:
             progress(j, nsteps)
-    return MeshRun(keep * h, Y, rows.ports, dte, force, q, v)
+    return MeshRun(keep * h, Y, rows.ports, dte, force, q, v, alpha)
 
 
 def has_periodic_mesh(model) -> bool:
@@ -215,8 +235,9 @@ def torque_run(
     from_rest: bool = False,
     decimate: int = 1,
     progress=None,
+    alpha: float = 0.0,
 ):
-    """``simulate --master newmark`` on a scenario with a periodic mesh: the eq. (18) torque of
+    """``simulate --master newmark [--alpha A]`` on a scenario with a periodic mesh: the eq. (18) torque of
     ``[excitations.torque]`` plus the mesh's k(t), e(t) and backlash.
 
     Starts on the harmonic-balance periodic orbit of the transmission error (full contact) plus
@@ -269,6 +290,7 @@ def torque_run(
         smoothing=spec.get("backlash_smoothing", 0.0),
         decimate=decimate,
         progress=progress,
+        alpha=alpha,
     )
     hb = spec.get("backlash", 0.0) / 2
     loss = float(np.mean(np.abs(run.dte - pm.ste(pm.mesh_frequency(speed) * run.t)) < hb)) if hb > 0 else 0.0

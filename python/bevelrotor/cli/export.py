@@ -210,6 +210,8 @@ def cmd_simulate(args):
         raise BevelRotorError(f"--alpha: only with --master newmark, not {args.master}")
     if args.alpha is not None and not (math.isfinite(args.alpha) and -1 / 3 <= args.alpha <= 0):
         raise BevelRotorError(f"--alpha {args.alpha:g}: the HHT parameter must lie in [-1/3, 0]")
+    if args.bearings == "nonlinear" and args.alpha:
+        raise BevelRotorError("--alpha: not with --bearings nonlinear (its stepper is Newmark's alpha = 0)")
     if args.bearings == "nonlinear" and args.master != "newmark":
         raise BevelRotorError(f"--bearings nonlinear: only with --master newmark, not {args.master}")
     if args.excitation == "unbalance" and args.bearings != "nonlinear":
@@ -263,8 +265,6 @@ def cmd_simulate(args):
 
         with _located(args.scenario):
             if mesh_transient.has_periodic_mesh(model):  # k(t), e(t), backlash: its own integrator (issue 18)
-                if args.alpha:
-                    raise BevelRotorError("--alpha: a periodic mesh is integrated with Newmark's alpha = 0 only")
                 if args.master == "exact":
                     raise BevelRotorError(
                         "--master exact: a periodic mesh makes the model time-varying (no exact map); "
@@ -279,6 +279,7 @@ def cmd_simulate(args):
                     amplitude=args.amplitude,
                     from_rest=args.from_rest,
                     progress=pr,
+                    alpha=args.alpha or 0.0,
                 )
             else:
                 tr, envelope, info = torque_run(
