@@ -76,6 +76,7 @@ class MeshRun:
     v: np.ndarray
     alpha: float = 0.0
     method: str = "newmark"  # the stepper, as TransientRun.method
+    states: tuple | None = None  # (Q, V) reduced displacements, velocities per kept step (keep_states)
 
     @property
     def outputs(self) -> dict:
@@ -111,13 +112,15 @@ def integrate(
     tol: float = 1e-12,
     max_iter: int = 50,
     alpha: float = 0.0,
+    keep_states: bool = False,
 ) -> MeshRun:
     """Integrate the train at rotor-1 speed ``speed`` [rad/s] with the periodic mesh ``pm``.
 
     Parameters as :func:`bevelrotor.analysis.transient.integrate`, plus ``backlash`` 2 b [m]
     (total clearance along the line of action, >= 0), ``smoothing`` eps [m] (0: the hard
     dead zone) and the HHT ``alpha`` in [-1/3, 0] (module notes: the mesh force is weighted
-    like the linear internal forces, (1 + alpha) at t_n+1 and -alpha at t_n).
+    like the linear internal forces, (1 + alpha) at t_n+1 and -alpha at t_n); ``keep_states``:
+    also return the reduced q, q' of every kept step (``MeshRun.states``, for energy balances).
     """
     from bevelrotor.export.output_rows import input_matrix, output_rows
 
@@ -171,6 +174,10 @@ def integrate(
     Y = np.empty((len(keep), len(rows.ports)))
     dte, force = np.empty(len(keep)), np.empty(len(keep))
     Y[0], dte[0], force[0] = rows.evaluate(q, v, a, U[0]), w @ q, fm
+    Qs = np.empty((len(keep), n) if keep_states else (0, n))
+    Vs = np.empty_like(Qs)
+    if keep_states:
+        Qs[0], Vs[0] = q, v
     row, report = 1, max(1, nsteps // 100)
     c2 = beta * h * h
     fprev, nprev = f, fm - k0 * (w @ q)  # the t_n terms of the HHT average (alpha != 0)
@@ -214,10 +221,12 @@ def integrate(
         if j % dec == 0:
             fm, _ = mesh(q, j)
             Y[row], dte[row], force[row] = rows.evaluate(q, v, a, U[j]), w @ q, fm
+            if keep_states:
+                Qs[row], Vs[row] = q, v
             row += 1
         if progress and j % report == 0:
             progress(j, nsteps)
-    return MeshRun(keep * h, Y, rows.ports, dte, force, q, v, alpha)
+    return MeshRun(keep * h, Y, rows.ports, dte, force, q, v, alpha, states=(Qs, Vs) if keep_states else None)
 
 
 def has_periodic_mesh(model) -> bool:
