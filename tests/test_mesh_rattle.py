@@ -25,8 +25,8 @@ import pytest
 from scipy import sparse
 from scipy.integrate import trapezoid
 
-from bevelrotor.analysis import mesh_transient
 from bevelrotor.analysis import mesh_periodic as mp
+from bevelrotor.analysis import mesh_transient
 from bevelrotor.export.output_rows import input_matrix
 from bevelrotor.scenario import load_scenario
 from bevelrotor.system import RotorTrain
