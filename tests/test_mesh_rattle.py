@@ -13,9 +13,10 @@ parametric pumping of the varying stiffness and the work of the moving STE "base
 the mesh damper. Checks that can fail: under the light load (the preload deflects the mesh 5 um
 past the band edge, the STE moves it 20 um) the teeth separate (contact-loss fraction > 0, and
 the mesh force is exactly 0 there); under a 40x load they never do; in both the balance closes
-over the second half of the run to 1e-3 of the energy in (light load: 6e-5 at 200 steps per
-mesh period, 3e-6 at 800; run here at 100; dropping the pumping term k' G alone leaves 1e-2, a
-wrong sign on the STE work 2).
+over the second half of the run (15 mesh periods) to 1e-3 of the energy in (light load: 1.1e-4
+at the 200 steps per mesh period used here, 4.9e-4 at 100; 40x load: 3.3e-4 at 100; the
+residual is the O(h^2) quadrature and Newmark error; dropping the pumping term k' G alone leaves
+1e-2, a wrong sign on the STE work 2).
 """
 
 from pathlib import Path
@@ -57,7 +58,7 @@ def test_rattle_contact_loss_and_energy_balance(preload, rattles):
     Tm = 2 * np.pi / om
     ins = [("g2", "theta")]
     r = mesh_transient.integrate(
-        model, SPEED, pm, ins, lambda t: np.array([torque]), 30 * Tm, Tm / 100, q0=[(B + preload) / w[0]],
+        model, SPEED, pm, ins, lambda t: np.array([torque]), 30 * Tm, Tm / 200, q0=[(B + preload) / w[0]],
         backlash=2 * B, keep_states=True,
     )  # fmt: skip
     Q, V = r.states

@@ -136,3 +136,5 @@ def test_runup_cli_with_the_periodic_mesh(tmp_path):
     assert out.exists()
     p = subprocess.run(cmd + args[:-2] + ["--bearings", "nonlinear"], capture_output=True, text=True)
     assert p.returncode == 2 and "no plain journal bearing" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    p = subprocess.run(cmd + args[:-5] + ["--step", "1e-4"], capture_output=True, text=True)  # 3.4 steps per period
+    assert p.returncode == 2 and "steps per mesh period" in p.stderr and len(p.stderr.strip().splitlines()) == 1

@@ -40,6 +40,9 @@ from bevelrotor.analysis.mesh_periodic import PeriodicMesh, reduced_vector
 from bevelrotor.analysis.mesh_transient import deflection_law
 
 RPM = math.pi / 30.0
+#: fewest steps per mesh period (at the top speed) a run accepts: Newmark's relative period error
+#: (omega h)^2 / 12 is 3.3 % there (0.4 % at 30 steps); fewer would alias the mesh excitation
+MIN_STEPS_PER_MESH_PERIOD = 10
 _CHUNK = 50_000  #: mesh angles per block when evaluating k(tau), e(tau) (memory)
 
 
@@ -156,6 +159,13 @@ def run(
     t = profile.start + step * np.arange(N + 1)
     sp = profile.speed(t)
     lo, hi = float(sp.min()), float(sp.max())
+    spp = 2 * math.pi / (abs(pm.order) * max(hi, 1e-300) * step)
+    if spp < MIN_STEPS_PER_MESH_PERIOD and not is_mean_mesh(pm, model.meshes[pm.index][0]):
+        raise BevelRotorError(
+            f"--step {step:g}: {spp:.3g} steps per mesh period at {hi / RPM:.6g} rpm (mesh order {pm.order:g}); "
+            f"the periodic mesh needs at least {MIN_STEPS_PER_MESH_PERIOD}: "
+            f"--step <= {2 * math.pi / (abs(pm.order) * hi * MIN_STEPS_PER_MESH_PERIOD):.3g} s"
+        )
     jb = None
     if bearings == "nonlinear":
         nb.check_bearings(model)
@@ -238,7 +248,7 @@ def run(
         "dte_max_m": float(np.abs(dte).max()),
         "mesh_force_max_N": float(np.abs(force).max()),
         "contact_loss_fraction": float(loss.mean()),
-        "steps_per_mesh_period_at_top_speed": 2 * math.pi / (pm.order * max(hi, 1e-300) * step),
+        "steps_per_mesh_period_at_top_speed": spp,
     }
     out = {
         "time": t[::ke],
