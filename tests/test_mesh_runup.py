@@ -123,18 +123,29 @@ def test_slow_runup_peaks_at_the_harmonic_balance_amplitude(resonance, duration,
         assert a[i] < 0.97 * amp_peak  # too fast: the resonance is not built up (measured -5 %)
 
 
-def test_runup_cli_with_the_periodic_mesh(tmp_path):
-    out = tmp_path / "r.png"
+def test_runup_cli_with_the_periodic_mesh():
     cmd = [sys.executable, "-m", "bevelrotor.cli", "runup", str(ROOT / "scenarios" / "paper_mesh.toml")]
-    args = ["--from", "2800", "--to", "2900", "--duration", "0.045", "--step", "2e-5", "--json", "--plot", str(out)]
+    args = ["--from", "2800", "--to", "2900", "--duration", "0.045", "--step", "2e-5", "--json"]
     p = subprocess.run(cmd + args, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     m = d["info"]["mesh"]
     assert m["dte_max_m"] > 0 and m["contact_loss_fraction"] == 0.0
     assert len(m["envelope"]["dte_m"]) == len(d["envelope"]["speed_rpm"]) >= 2
-    assert out.exists()
-    p = subprocess.run(cmd + args[:-2] + ["--bearings", "nonlinear"], capture_output=True, text=True)
+    p = subprocess.run(cmd + args + ["--bearings", "nonlinear"], capture_output=True, text=True)
     assert p.returncode == 2 and "no plain journal bearing" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    p = subprocess.run(cmd + args[:-5] + ["--step", "1e-4"], capture_output=True, text=True)  # 3.4 steps per period
+    p = subprocess.run(cmd + args[:-3] + ["--step", "1e-4"], capture_output=True, text=True)  # 3.4 steps per period
     assert p.returncode == 2 and "steps per mesh period" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_runup_figure_gets_the_mesh_row(tmp_path):
+    from bevelrotor.report.runup_figures import runup_figure
+
+    sc, model = _scenario()
+    prof = ru.SpeedProfile.ramp(2800 * RPM, 2900 * RPM, 0.045)
+    res = mesh_runup.runup_result(model, prof, ru.scenario_loads(model, sc, "unbalance"), [4, 8], step=2e-5)
+    env = res.info["mesh"]["envelope"]
+    fig = runup_figure(res, tmp_path / "r.png", mesh=env)
+    assert (tmp_path / "r.png").exists()
+    np.testing.assert_allclose(fig.data["mesh"]["dte_m"], env["dte_m"])
+    assert np.all(np.asarray(env["mesh_force_N"]) > 0)
