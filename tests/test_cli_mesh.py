@@ -125,12 +125,11 @@ def test_simulate_newmark_integrates_the_periodic_mesh_and_export_refuses_it():
     )
     assert d["mesh"]["mesh_frequency_rad_s"] == pytest.approx(60 * 2800 * math.pi / 30)
     assert 1e-7 < d["mesh"]["dte_max_m"] < 1e-4 and d["mesh"]["contact_loss_fraction"] == 0.0
-    for cmd in (
-        ["simulate", PAPER_MESH, "--speed", "2800", "--duration", "0.001", "--step", "1e-5", "--quiet"],
-        ["runup", PAPER_MESH, "--from", "500", "--to", "600", "--duration", "0.2", "--quiet"],
-    ):
-        r = run(*cmd)
-        assert r.returncode == 2 and "meshes[0].periodic" in r.stderr and "not implemented" in r.stderr
+    r = run("simulate", PAPER_MESH, "--speed", "2800", "--duration", "0.001", "--step", "1e-5", "--quiet")
+    assert r.returncode == 2 and "meshes[0].periodic" in r.stderr and "not implemented" in r.stderr
+    # runup integrates the periodic mesh (tests/test_mesh_runup.py) but not at the default step
+    r = run("runup", PAPER_MESH, "--from", "2800", "--to", "2900", "--duration", "0.2", "--quiet")
+    assert r.returncode == 2 and "--step" in r.stderr and "steps per mesh period" in r.stderr
 
 
 def test_parametric_variation_chart_tongue_widens_with_the_variation():
