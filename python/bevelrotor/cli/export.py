@@ -230,9 +230,8 @@ def cmd_simulate(args):
         sc, model = _scenario_model(args)
         from bevelrotor.analysis import mesh_runup, mesh_transient
 
-        runner = None
-        if mesh_transient.has_periodic_mesh(model):  # the mesh and the journals in one Newton step
-            runner = functools.partial(mesh_runup.run, bearings="nonlinear")
+        periodic = mesh_transient.has_periodic_mesh(model)  # the mesh and the journals in one Newton step
+        runner = functools.partial(mesh_runup.run, bearings="nonlinear") if periodic else None
         pr = Progress("simulate", int(round(args.duration / args.step)), quiet=args.quiet or args.json)
         with _located(args.scenario):
             t, outs, info = fixed_speed(
