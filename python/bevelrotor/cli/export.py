@@ -18,10 +18,6 @@ from bevelrotor.util.outputs import check_output, check_output_dir, check_plot, 
 RPM = np.pi / 30.0
 
 
-def _refuse_overwrite(path: Path, force: bool, what: str):
-    check_output(path, what, force)
-
-
 MAX_STEPS = 10_000_000  # time steps of one simulate run (the time series is held in memory)
 
 
@@ -65,6 +61,10 @@ def export_model(args, sc, model, speed):
 def cmd_export(args):
     from bevelrotor.export.fmu import build_fmu
 
+    if getattr(args, "bearing_ports", False):
+        from bevelrotor.cli.export_ports import cmd_export_ports
+
+        return cmd_export_ports(args)
     if getattr(args, "scheduled", False):
         from bevelrotor.cli.export_scheduled import cmd_export_scheduled
 
@@ -100,7 +100,7 @@ def cmd_export(args):
     }
     if args.fmu:
         out = Path(args.fmu)
-        _refuse_overwrite(out, args.force, "--fmu")
+        check_output(out, "--fmu", args.force)
         kw = {"fmi_version": args.fmi_version} if args.fmi_version != 2 else {}
         try:
             done["fmu"] = str(build_fmu(lm, out, **kw))
@@ -163,7 +163,7 @@ def _write_ssp(lm, out: Path, force: bool, power_tolerance) -> str:
     the rotor's operating point on its last (:func:`bevelrotor.cosim.ssp_export.write_ssp`)."""
     from bevelrotor.cosim.ssp_export import write_ssp
 
-    _refuse_overwrite(out, force, "--ssp")
+    check_output(out, "--ssp", force)
     if len(lm.flanges) < 2:
         raise BevelRotorError("--ssp: needs two torque ports (drive and load), e.g. --input torque:4 --input torque:8")
     if power_tolerance is not None and not (power_tolerance >= 0):
@@ -491,7 +491,7 @@ def register(sub):
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(
-        "--step", type=float, metavar="S", help="--scheduled: Co-Simulation step of the tables [s] (default 1e-4)"
+        "--step", type=float, metavar="S", help="--scheduled: table step [s] (1e-4); --bearing-ports: SSP step (1e-6)"
     )
     sp.add_argument("--fmu", help="output .fmu path")
     sp.add_argument("--modelica", help="output folder: a self-contained Modelica package (library copied)")
@@ -538,6 +538,7 @@ def register(sub):
     sp.add_argument("--set", action="append", metavar="KEY=VALUE")
     sp.add_argument("--force", action="store_true", help="overwrite existing files")
     sp.add_argument("--json", action="store_true")
+    __import__("bevelrotor.cli.export_ports", fromlist=["x"]).add_arguments(sp)
     sp.set_defaults(func=cmd_export)
 
     sp = sub.add_parser("simulate", help="time-domain run of the torque of eq. (18) through the FMU")
