@@ -51,10 +51,6 @@ class Component:
     parameters: dict = field(default_factory=dict)
 
 
-def _bearing_params(b: dict) -> dict:
-    return {n: float(b[n]) for n, _ in BEARING_PARAMETERS}
-
-
 def bearing_components(sys_: BearingSystem, tmp: Path, film: str) -> dict:
     """{instance: Component} for the bearings, FMUs built into ``tmp``."""
     out = {}
@@ -68,28 +64,19 @@ def bearing_components(sys_: BearingSystem, tmp: Path, film: str) -> dict:
             cons = {p.name: ("input", p.unit) for p in lm.inputs} | {p.name: ("output", p.unit) for p in lm.outputs}
             out[inst] = Component(build_fmu(lm, tmp / f"{lm.name}.fmu"), lm.name, cons, lm.description)
         elif film == "nonlinear":
-            try:
-                from bevelrotor.export.bearing_fmu import build_bearing_fmu
-            except ImportError:
-                raise BevelRotorError(
-                    "--bearing-ports --ssp: the nonlinear bearing FMU generator (export/bearing_fmu.py) is not "
-                    "in this checkout"
-                ) from None
+            from bevelrotor.export.bearing_fmu import build_bearing_fmu, describe_bearing
+
             name = f"JournalBearing_{inst}"
-            path = build_bearing_fmu(tmp / f"{name}.fmu", **_bearing_fmu_kwargs(b, name))
+            desc = describe_bearing(sys_.model, b["node"], sys_.speed, name)
+            path = build_bearing_fmu(desc, None, tmp / f"{name}.fmu")
             cons = {n: ("input", u) for n, u in BEARING_INPUTS} | {n: ("output", u) for n, u in BEARING_OUTPUTS}
             cons |= {n: ("parameter", u) for n, u in BEARING_PARAMETERS}
-            out[inst] = Component(
-                Path(path), name, cons, f"nonlinear short-bearing film of {b['name']} at node {b['node']}"
-            )
-            out[inst].parameters = _bearing_params(b)
+            out[inst] = Component(Path(path), name, cons, desc.description)
+            # the parameter set carries the FMU's own values (the SSP states the operating point)
+            out[inst].parameters = {n: float(desc.parameters[n]) for n, _ in BEARING_PARAMETERS}
         else:
             raise BevelRotorError(f"film {film!r}: nonlinear or linear")
     return out
-
-
-def _bearing_fmu_kwargs(b: dict, name: str) -> dict:
-    return {"model_name": name, **_bearing_params(b)}
 
 
 def write_bearing_ssp(sys_: BearingSystem, path, *, step: float, stop: float, film: str = "nonlinear", force=False):
