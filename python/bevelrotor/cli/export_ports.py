@@ -62,7 +62,10 @@ def cmd_export_ports(args):
 
         js = journal_supports(model)
         kick = args.kick if args.kick is not None else KICK_FRACTION * min(s.bearing.clearance for s in js)
-        sys_ = bs.build(sc, model, speed, kick=kick, inputs=args.input or None, outputs=args.output or None)
+        io = {"inputs": args.input or None, "outputs": args.output or None}
+        # the SSP's rotor carries the journal outputs predicted for its step (second-order coupling)
+        sys_ = bs.build(sc, model, speed, kick=kick, step=step if args.ssp else None, **io)
+        plain = bs.build(sc, model, speed, **io).rotor if args.fmu and args.ssp else sys_.rotor
     lm = sys_.rotor
     rep = bs.coupling_report(sys_, step)
     done = {
@@ -70,6 +73,7 @@ def cmd_export_ports(args):
         "states": lm.nx,
         "inputs": [p.name for p in lm.inputs],
         "outputs": [p.name for p in lm.outputs],
+        "predicted_outputs_step_s": sys_.predicted_step,
         "speed_rpm": args.speed,
         "bearing_ports": sys_.bearings,
         "tilting_pads_linear": [s.spec.name or s.describe() for s in model.supports if s.kind == "tilting_pad"],
@@ -82,11 +86,11 @@ def cmd_export_ports(args):
     if args.fmu:
         import numpy as np
 
-        fmu_lm = lm
-        if np.any(lm.x0):  # the stand-alone component starts at its equilibrium; the SSP's carries the kick
+        fmu_lm = plain
+        if np.any(fmu_lm.x0):  # the stand-alone component starts at its equilibrium; the SSP's carries the kick
             import dataclasses
 
-            fmu_lm = dataclasses.replace(lm, x0=np.zeros(lm.nx))
+            fmu_lm = dataclasses.replace(fmu_lm, x0=np.zeros(fmu_lm.nx))
         kw = {"fmi_version": args.fmi_version} if args.fmi_version != 2 else {}
         try:
             done["fmu"] = str(build_fmu(fmu_lm, Path(args.fmu), **kw))
@@ -129,7 +133,8 @@ def cmd_export_ports(args):
     if "ssp" in done:
         print(
             f"  ssp: rotor + {len(sys_.bearings)} bearing FMU(s), step {step:g} s, stop {stop:g} s, start: the "
-            f"rotor released from a {kick:g} m static push at the journals (no motor/load: fixed speed)"
+            f"rotor released from a {kick:g} m static push at the journals (no motor/load: fixed speed); the "
+            f"bearings are fed the journal state predicted 1.5 steps ahead (*_pred outputs, valid at {step:g} s only)"
         )
 
 

@@ -60,13 +60,18 @@ class BearingSystem:
     X0: np.ndarray  # physical start state [q_r; v_r] of the reduced coordinates
     kick: float = 0.0
     meta: dict = field(default_factory=dict)
+    predicted_step: float | None = None  # the step the rotor's *_pred outputs are built for
+
+    def feed(self, b: dict, q: str) -> str:
+        """The rotor output that feeds bearing input q: the predicted one when the rotor has it."""
+        return b[q] + "_pred" if self.predicted_step is not None else b[q]
 
     @property
     def connections(self) -> list[tuple[str, str, str, str]]:
         out = []
         for b in self.bearings:
             inst = bearing_instance(b["node"])
-            out += [(ROTOR, b[q], inst, q) for q in ("x", "y", "vx", "vy")]
+            out += [(ROTOR, self.feed(b, q), inst, q) for q in ("x", "y", "vx", "vy")]
             out += [(inst, "Fx", ROTOR, b["fx"]), (inst, "Fy", ROTOR, b["fy"])]
         return out
 
@@ -88,8 +93,14 @@ def kick_state(model, speed: float, kick: float) -> np.ndarray:
     return np.r_[q, np.zeros_like(q)]
 
 
-def build(sc, model, speed: float, *, kick: float = 0.0, inputs=None, outputs=None) -> BearingSystem:
-    """The system at rotor-1 speed ``speed`` [rad/s] with the start perturbation ``kick`` [m]."""
+def build(
+    sc, model, speed: float, *, kick: float = 0.0, step: float | None = None, inputs=None, outputs=None
+) -> BearingSystem:
+    """The system at rotor-1 speed ``speed`` [rad/s] with the start perturbation ``kick`` [m].
+
+    With ``step`` [s] the rotor gets the predicted journal outputs for that communication step
+    (:func:`bevelrotor.export.bearing_ports.with_predicted_outputs`) and the bearings are fed
+    from them (second-order coupling); without, from the true outputs (first order)."""
     from bevelrotor.export import rigid
     from bevelrotor.export.bearing_ports import (
         WithoutJournals,
@@ -112,7 +123,11 @@ def build(sc, model, speed: float, *, kick: float = 0.0, inputs=None, outputs=No
                 f"({b['clearance']:g} m, static e/c {b['eccentricity_ratio']:.3g})"
             )
     lm.x0 = np.asarray(rigid.from_physical(lm, WithoutJournals(model), speed, X0), float)
-    return BearingSystem(lm, bearings, model, float(speed), X0, float(kick))
+    if step is not None:
+        from bevelrotor.export.bearing_ports import with_predicted_outputs
+
+        lm = with_predicted_outputs(lm, step, names)
+    return BearingSystem(lm, bearings, model, float(speed), X0, float(kick), predicted_step=step)
 
 
 class _Film:
@@ -150,27 +165,33 @@ def simulate(sys_: BearingSystem, step: float, stop: float, *, film: str = "pyth
     """
     nsteps = _check(step, stop, 0.0)
     lm = sys_.rotor
+    if sys_.predicted_step is not None and abs(step - sys_.predicted_step) > 1e-12 * step:
+        raise BevelRotorError(
+            f"step {step:g} s: the rotor's predicted outputs are built for {sys_.predicted_step:g} s (rebuild the system)"
+        )
     Phi, Gam, _ = _zoh(lm, step)
     C, D = lm.C, lm.D
     fil = _Film(sys_, film)
     nb = len(sys_.bearings)
-    yi = np.array([[lm.output_index(b[q]) for q in ("x", "y", "vx", "vy")] for b in sys_.bearings])
+    yi = np.array([[lm.output_index(sys_.feed(b, q)) for q in ("x", "y", "vx", "vy")] for b in sys_.bearings])
     ui = np.array([[lm.input_index(b["fx"]), lm.input_index(b["fy"])] for b in sys_.bearings])
     u = np.zeros(lm.nu)
     x = lm.x0.copy()
-    # initialisation (libcosim: N rounds of outputs + transfer; the bearings have no state, so
-    # their outputs settle on F(rotor outputs at t0) after two rounds, the rotor's input with them)
-    for _ in range(nb + 1):
+    # initialisation as libcosim's: N = nb + 1 rounds (one per component) in initialisation mode
+    # and one after it, each round computing every output from the inputs of the previous round
+    # and then transferring all of them (Jacobi); with the predicted outputs' feedthrough the
+    # count matters (at 1e-8), so it is mirrored exactly
+    held = np.zeros((nb, 4))
+    for _ in range(nb + 2):
         y = C @ x + D @ u
-        Fb = fil(y[yi], 0.0)
+        Fb = fil(held, 0.0)
+        held = y[yi]
         u[ui] = Fb
-    y = C @ x + D @ u
     Y = np.empty((nsteps + 1, lm.ny))
     FB = np.empty((nsteps + 1, nb, 2))
     E = np.empty((nsteps + 1, nb))
     Y[0], FB[0] = y, Fb
     E[0] = np.hypot(fil.jb.last[:, 0], fil.jb.last[:, 1]) / np.array(fil.jb.c) if film == "python" else 0.0
-    held = y[yi]
     for k in range(nsteps):
         t1 = (k + 1) * step
         x = Phi @ x + Gam @ u

@@ -268,3 +268,67 @@ def linearised_bearing(model, speed: float, node, name: str | None = None) -> Li
         outs,
         description=f"eight-coefficient model of {s.spec.name or s.describe()} at node {node}",
     )
+
+
+#: lead of the predicted journal outputs, in communication steps (see :func:`with_predicted_outputs`)
+LEAD_STEPS = 1.5
+PRED = "_pred"
+
+
+def with_predicted_outputs(lm: LinearModel, step: float, ports: list[dict], lead: float = LEAD_STEPS) -> LinearModel:
+    """``lm`` plus, per journal, the outputs ``nN_x_pred``, ``nN_y_pred``, ``nN_vx_pred``, ``nN_vy_pred``:
+    the journal state predicted ``lead * step`` ahead by the rotor's own exact map under the force
+    it holds.
+
+    Why. In a fixed-step Jacobi master (libcosim) the bearing component, stateless with direct
+    feedthrough, answers with the force of the journal state at the start of its step, and the
+    rotor holds that force over the following step: the film force acts 1.5 steps late on average
+    (half a step of zero-order hold, one step of the feedthrough). A delayed stiff, cross-coupled
+    film force changes the whirl's growth rate by O(step) (8 1/s -> 8.8 1/s at 1e-5 s for the
+    Jeffcott rotor), i.e. a first-order coupling error. The rotor is linear and its step exact, so
+    it can predict where the journal will be at the middle of the interval over which that force
+    will act, ``t + 1.5 h``, assuming its present input stays (the error of that assumption is
+    O(h^2)): ``y_pred = C_z (e^{A tau} x + Gamma(tau) u)``, ``tau = lead * step``,
+    ``Gamma(tau) = int_0^tau e^{A s} ds B``. Connected to the bearings instead of the true outputs,
+    the coupling becomes second order (measured: docs/ssp.md). The predicted outputs depend on
+    the communication step: they are exact only at the step they were built for (the SSP's).
+    """
+    from scipy import linalg
+
+    from bevelrotor.export.description import Port as _Port
+
+    if not (math.isfinite(step) and step > 0 and lead >= 0):
+        raise BevelRotorError(f"step {step!r}, lead {lead!r}: need a step > 0 [s] and a lead >= 0")
+    n, m = lm.nx, lm.nu
+    Mx = np.zeros((n + m, n + m))
+    Mx[:n, :n], Mx[:n, n:] = lm.A, lm.B
+    E = linalg.expm(lead * step * Mx)
+    Phi, Gam = E[:n, :n], E[:n, n:]
+    rows, ports_new = [], []
+    for p in ports:
+        for q in JOURNAL_OUTPUTS:
+            i = lm.output_index(p[q])
+            rows.append(i)
+            unit = lm.outputs[i].unit
+            ports_new.append(
+                _Port(
+                    p[q] + PRED,
+                    unit,
+                    f"{p[q]} predicted {lead:g} x {step:g} s ahead under the held inputs (coupling-delay "
+                    "compensation for a Jacobi master at this communication step; connect to the bearing)",
+                )
+            )
+    Cz = lm.C[rows]
+    if np.any(lm.D[rows]):
+        raise BevelRotorError(f"{lm.name}: journal outputs with direct feedthrough cannot be predicted")
+    import dataclasses
+
+    out = dataclasses.replace(
+        lm,
+        C=np.vstack([lm.C, Cz @ Phi]),
+        D=np.vstack([lm.D, Cz @ Gam]),
+        outputs=tuple(lm.outputs) + tuple(ports_new),
+        meta={**lm.meta, "predicted_step_s": float(step), "predicted_lead_steps": float(lead)},
+    )
+    out.validate()
+    return out
