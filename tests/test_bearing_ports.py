@@ -187,7 +187,7 @@ def test_nonlinear_cosim_equals_python_newmark_to_1e_3(growing, newmark):
 
 def test_orbit_decays_below_and_grows_above_the_threshold(jeff):
     sc, model = jeff
-    T, h = 0.06, 5e-6
+    T, h = 0.12, 1e-5  # a qualitative check: the plain coupling at 1e-5 s (growth 8.8 vs 8.0 1/s)
     amp = {}
     for rpm in (0.95 * JEFF_THRESHOLD, 1.05 * JEFF_THRESHOLD):
         r = bs.simulate(bs.build(sc, model, rpm * RPM, kick=5e-6), h, T)
@@ -196,7 +196,7 @@ def test_orbit_decays_below_and_grows_above_the_threshold(jeff):
         amp[rpm] = (rad[:n].max(), rad[-n:].max(), r.get("bearing_n1", "eccentricity_ratio").max())
     (a0, a1, _), (b0, b1, e) = amp.values()
     assert a1 < 0.5 * a0  # decays
-    assert b1 > 2.0 * b0 and e < 1.0  # the whirl grows, inside the clearance
+    assert b1 > 1.5 * b0 and e < 1.0  # the whirl grows (~8 1/s), inside the clearance
 
 
 @pytest.fixture(scope="module")

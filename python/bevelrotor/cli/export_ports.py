@@ -68,6 +68,12 @@ def cmd_export_ports(args):
         plain = bs.build(sc, model, speed, **io).rotor if args.fmu and args.ssp else sys_.rotor
     lm = sys_.rotor
     rep = bs.coupling_report(sys_, step)
+    g, g0 = rep["cosim_growth_1_s"], rep["physical_growth_1_s"]
+    if args.ssp and g > g0 + 0.1 * abs(g0) + 1.0:
+        raise BevelRotorError(
+            f"--step {step:g}: the explicit co-simulation coupling (Jacobi, predicted journal outputs) grows a mode "
+            f"at {g:.3g} 1/s, the rotor on its linearised bearings at {g0:.3g} 1/s: reduce --step"
+        )
     done = {
         "model": lm.name,
         "states": lm.nx,
@@ -125,7 +131,7 @@ def cmd_export_ports(args):
         f"  with the eight-coefficient bearings in the loop: growth rate {rep['physical_growth_1_s']:.4g} 1/s "
         f"(the ordinary export; > 0: above the oil-whirl threshold); the Jacobi co-simulation at "
         f"{step:g} s: {rep['cosim_growth_1_s']:.4g} 1/s"
-        + ("" if rep["cosim_growth_1_s"] < rep["physical_growth_1_s"] + 1.0 else "  (UNSTABLE COUPLING: reduce --step)")
+        + ("" if g <= g0 + 0.1 * abs(g0) + 1.0 else "  (UNSTABLE COUPLING: reduce --step)")
     )
     for k in ("fmu", "ssp"):
         if k in done:

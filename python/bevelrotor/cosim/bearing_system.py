@@ -87,7 +87,8 @@ def kick_state(model, speed: float, kick: float) -> np.ndarray:
     b = np.zeros(model.n)
     for s in journal_supports(model):
         b[model.dof(s.node, "y")] = 1.0
-    q = linalg.solve(red.K, T.T @ b)
+    # least squares: K is singular along a free twist or axial slide, which the lateral push does not load
+    q = linalg.lstsq(red.K, T.T @ b)[0]
     z = np.array([T[model.dof(s.node, "y")] @ q for s in journal_supports(model)])
     q *= kick / np.abs(z).max() if kick else 0.0
     return np.r_[q, np.zeros_like(q)]
@@ -228,7 +229,7 @@ def orbit_radius(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.hypot(x, y)
 
 
-def linear_spec(sys_: BearingSystem, step: float, stop: float):
+def linear_spec(sys_: BearingSystem, step: float, stop: float, *, predicted: bool = True):
     """The system with the eight-coefficient bearings as a :class:`~bevelrotor.export.ssp.SystemSpec`
     (all components linear): its closed loop is the ordinary export, its Jacobi growth rate
     (:func:`bevelrotor.cosim.coupling.coupling_growth`) the stability of the coupling at ``step``."""
@@ -240,6 +241,8 @@ def linear_spec(sys_: BearingSystem, step: float, stop: float):
         inst = bearing_instance(b["node"])
         comps[inst] = linearised_bearing(sys_.model, sys_.speed, b["node"], name=f"LinearJournal_{inst}")
     conns = [Connection(*c) for c in sys_.connections]
+    if not predicted:  # the true journal outputs: the continuous closed loop is the physics
+        conns = [Connection(a, ao.removesuffix("_pred"), b, bi) for a, ao, b, bi in sys_.connections]
     return SystemSpec(f"{sys_.rotor.name}_bearings", comps, conns, {}, start=0.0, stop=stop, step=step)
 
 
@@ -251,6 +254,5 @@ def coupling_report(sys_: BearingSystem, step: float) -> dict:
     from bevelrotor.cosim.system import closed_loop
 
     spec = linear_spec(sys_, step, 100 * step)
-    A = closed_loop(spec)[0]
-    lam = np.linalg.eigvals(A)
+    lam = np.linalg.eigvals(closed_loop(linear_spec(sys_, step, 100 * step, predicted=False))[0])
     return {"physical_growth_1_s": float(lam.real.max()), "cosim_growth_1_s": float(coupling_growth(spec, step))}
