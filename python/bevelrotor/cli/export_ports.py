@@ -21,6 +21,14 @@ SSP_STOP = 0.5
 KICK_FRACTION = 0.1
 
 
+def _speed(v):
+    from bevelrotor.cli.common import MAX_RPM
+
+    if v is None or not math.isfinite(v) or v <= 0 or v > MAX_RPM:
+        raise BevelRotorError(f"--speed {v}: must be a speed in (0, {MAX_RPM:g}] rpm")
+    return v * math.pi / 30.0
+
+
 def _refuse_combos(args):
     if getattr(args, "scheduled", False):
         raise BevelRotorError("--bearing-ports: not with --scheduled (the run-up FMU keeps its bearings linear)")
@@ -39,7 +47,6 @@ def _refuse_combos(args):
 
 def cmd_export_ports(args):
     from bevelrotor.cli.common import _located, _scenario_model
-    from bevelrotor.cli.export import _speed
     from bevelrotor.cosim import bearing_system as bs
     from bevelrotor.export.fmu import build_fmu
 
