@@ -1,7 +1,7 @@
 """The oil-whirl limit cycle in libcosim: ``export --bearing-ports --ssp`` against the Python nonlinear run.
 
     PYTHONPATH=python python bench/bench_bearing_ssp.py [--rpm 9600] [--stop 0.6] [--steps 5e-6 2e-6 1e-6]
-        [--below 8700] [--scenario scenarios/jeffcott_oilfilm.toml] [--kick 1e-5]
+        [--below 8700] [--scenario scenarios/jeffcott_oilfilm.toml] [--kick 1e-5] [--coupling predicted|plain]
 
 For each communication step: writes the SSP (rotor FMU + one nonlinear bearing FMU per journal,
 :mod:`bevelrotor.cosim.bearing_ssp`), runs it in libcosim, and compares the limit cycle with the
@@ -49,6 +49,7 @@ def main():
     ap.add_argument("--kick", type=float, default=1e-5)
     ap.add_argument("--steps", type=float, nargs="+", default=[5e-6, 2e-6, 1e-6])
     ap.add_argument("--newmark-step", type=float, default=1e-5)
+    ap.add_argument("--coupling", choices=["predicted", "plain"], default="predicted")
     a = ap.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     sc = load_scenario(a.scenario)
@@ -70,6 +71,8 @@ def main():
         for h in a.steps:
             p = Path(td) / f"s{h:g}.ssp"
             t0 = time.perf_counter()
+            if a.coupling == "predicted":  # the rotor's journal outputs predicted for this step
+                S = bs.build(sc, model, a.rpm * RPM, kick=a.kick, step=h)
             write_bearing_ssp(S, p, step=h, stop=a.stop)
             tw = time.perf_counter() - t0
             t0 = time.perf_counter()
@@ -79,7 +82,7 @@ def main():
             e = r.get(f"bearing_n{n1['node']}", "eccentricity_ratio")[-int(0.05 / h) :]
             amps[h] = rc[-1]
             print(
-                f"libcosim h = {h:g} s ({int(round(a.stop / h))} steps, build {tw:.1f} s, run {tl:.1f} s): radius "
+                f"libcosim {a.coupling} h = {h:g} s ({int(round(a.stop / h))} steps, build {tw:.1f} s, run {tl:.1f} s): radius "
                 f"{' '.join(f'{v * 1e6:.3f}' for v in rc)}; last {rc[-1] * 1e6:.4f} um vs Python {rr[-1] * 1e6:.4f} "
                 f"(rel {abs(rc[-1] - rr[-1]) / rr[-1]:.2e}); e/c {e.min():.4f}..{e.max():.4f}",
                 flush=True,
@@ -92,8 +95,8 @@ def main():
                 f"{rr[-1] * 1e6:.4f} um (rel {abs(ex - rr[-1]) / rr[-1]:.2e})"
             )
         if a.below:
-            Sb = bs.build(sc, model, a.below * RPM, kick=a.kick)
             h = max(a.steps)
+            Sb = bs.build(sc, model, a.below * RPM, kick=a.kick, step=h if a.coupling == "predicted" else None)
             p = Path(td) / "below.ssp"
             write_bearing_ssp(Sb, p, step=h, stop=min(a.stop, 0.3))
             t0 = time.perf_counter()

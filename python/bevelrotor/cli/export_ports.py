@@ -71,7 +71,8 @@ def cmd_export_ports(args):
         kick = args.kick if args.kick is not None else KICK_FRACTION * min(s.bearing.clearance for s in js)
         io = {"inputs": args.input or None, "outputs": args.output or None}
         # the SSP's rotor carries the journal outputs predicted for its step (second-order coupling)
-        sys_ = bs.build(sc, model, speed, kick=kick, step=step if args.ssp else None, **io)
+        pred = args.ssp and args.coupling == "predicted"
+        sys_ = bs.build(sc, model, speed, kick=kick, step=step if pred else None, **io)
         plain = bs.build(sc, model, speed, **io).rotor if args.fmu and args.ssp else sys_.rotor
     lm = sys_.rotor
     rep = bs.coupling_report(sys_, step)
@@ -147,7 +148,11 @@ def cmd_export_ports(args):
         print(
             f"  ssp: rotor + {len(sys_.bearings)} bearing FMU(s), step {step:g} s, stop {stop:g} s, start: the "
             f"rotor released from a {kick:g} m static push at the journals (no motor/load: fixed speed); the "
-            f"bearings are fed the journal state predicted 1.5 steps ahead (*_pred outputs, valid at {step:g} s only)"
+            + (
+                f"bearings are fed the journal state predicted 1.5 steps ahead (*_pred outputs, valid at {step:g} s only)"
+                if sys_.predicted_step is not None
+                else "bearings are fed the true journal outputs (--coupling plain: first order in the step)"
+            )
         )
 
 
@@ -164,6 +169,13 @@ def add_arguments(sp):
         type=float,
         metavar="M",
         help="--bearing-ports --ssp: start perturbation, largest journal displacement [m] (default 0.1 c)",
+    )
+    sp.add_argument(
+        "--coupling",
+        choices=["predicted", "plain"],
+        default="predicted",
+        help="--bearing-ports --ssp: feed the bearings the journal state the rotor predicts 1.5 steps ahead "
+        "(default; second order in the step) or its true outputs (first order)",
     )
     sp.add_argument(
         "--duration",
