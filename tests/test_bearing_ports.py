@@ -310,3 +310,17 @@ def test_json_reports_ports_and_coupling(capsys, tmp_path, jeff):
     md = read_model_description(str(tmp_path / "r.fmu"))
     starts = [float(v.start) for v in md.modelVariables if v.causality == "local" and v.start is not None]
     assert starts and not any(starts)
+
+
+@pytest.mark.parametrize(
+    "opt, value", [("--speed", "-5"), ("--step", "0"), ("--step", "nan"), ("--duration", "-1"), ("--kick", "inf")]
+)
+def test_bad_numbers_name_the_option(capsys, tmp_path, opt, value):
+    args = {"--speed": "9000", "--step": "5e-6", "--duration": "0.01", "--kick": "1e-6"}
+    args[opt] = value
+    flat = [x for kv in args.items() for x in kv]
+    rc, _, err = cli(capsys, "export", JEFF, "--bearing-ports", "--ssp", tmp_path / "x.ssp", *flat)
+    lines = [ln for ln in err.strip().splitlines() if ln.startswith("bevelrotor: error:")]
+    assert rc == 2 and len(lines) == 1 and "Traceback" not in err, err
+    assert opt in lines[0], lines[0]
+    assert not (tmp_path / "x.ssp").exists()
