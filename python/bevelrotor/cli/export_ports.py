@@ -135,6 +135,12 @@ def cmd_export_ports(args):
             f"  on its own the component is free: {free} zero-stiffness mode(s) held only through the bearing "
             "ports (no stand-alone stability or stable step: connect the bearings)"
         )
+    if lm.meta.get("rigid_body_modes_deflated") is False:
+        print(
+            f"  {lm.meta['rigid_body_modes']} rigid-body mode(s) of the train (free twist, axial slide: held by nothing "
+            "here, as in simulate --bearings nonlinear) are not deflated into exact integrators in this component "
+            "(the lateral free modes prevent the exact split): round-off eigenvalues of order 1e-4 1/s"
+        )
     print(
         f"  with the eight-coefficient bearings in the loop: growth rate {rep['physical_growth_1_s']:.4g} 1/s "
         f"(the ordinary export; > 0: above the oil-whirl threshold); the Jacobi co-simulation at "

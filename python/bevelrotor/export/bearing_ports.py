@@ -166,7 +166,17 @@ def port_model(sc, model, speed: float, *, inputs=None, outputs=None, name: str 
     lm = from_scenario(sc, wj, speed, name=name, inputs=j_in + extra_in, outputs=outs)
     ports = journal_port_names(model)
     free = free_lateral_modes(lm, wj, speed)
-    lm.meta = {**lm.meta, "bearing_ports": ports, "free_modes_without_journals": free}
+    own = train_rigid_modes(model, speed)
+    lm.meta = {
+        **lm.meta,
+        "bearing_ports": ports,
+        "free_modes_without_journals": free,
+        "train_rigid_body_modes": own,
+    }
+    if own and not lm.meta.get("rigid_body_modes"):  # finish() looked at the journal-free split only
+        lm.description = lm.description.replace("no rigid-body modes", f"{own} rigid-body mode(s) of the train")
+        lm.meta["rigid_body_modes"] = own
+        lm.meta["rigid_body_modes_deflated"] = False
     pads = [s.spec.name or s.describe() for s in model.supports if s.kind == "tilting_pad"]
     lm.description += (
         ". Bearing ports: the plain journal bearings ("
@@ -175,9 +185,15 @@ def port_model(sc, model, speed: float, *, inputs=None, outputs=None, name: str 
         "FMU returning the perturbation film force about the static equilibrium"
         + (f"; tilting pads ({', '.join(pads)}) stay linear" if pads else "")
         + (
-            f"; without the journals the component has {free} free (zero-stiffness) mode(s): it is held only "
-            "through the bearing ports and does not run on its own"
+            f"; without the journals the component has {free} more free (zero-stiffness) mode(s), held only "
+            "through the bearing ports: it does not run on its own"
             if free
+            else ""
+        )
+        + (
+            f"; the train's own {own} rigid-body mode(s) (twist, axial slide) are not deflated here (the "
+            "gyroscopically coupled lateral free modes prevent the exact split)"
+            if own and lm.meta.get("rigid_body_modes_deflated") is False
             else ""
         )
     )
@@ -185,16 +201,25 @@ def port_model(sc, model, speed: float, *, inputs=None, outputs=None, name: str 
 
 
 def free_lateral_modes(lm: LinearModel, model, speed: float) -> int:
-    """Zero-stiffness modes of the journal-free model that are not deflated (held only by the ports).
+    """Zero-stiffness modes of the journal-free model that the bearing ports hold.
 
-    The dimension of the null space of the reduced stiffness minus the rigid-body modes the export
-    carries as exact integrators (:func:`bevelrotor.export.rigid.rigid_count`).
+    The dimension of the null space of the journal-free reduced stiffness minus that of the model
+    with its journals (the train's own rigid-body modes -- a free twist, an axial slide -- which no
+    journal holds; they are counted by ``rigid_body_modes``/:func:`train_rigid_modes`).
     """
     from bevelrotor.analysis.modal import rigid_body_basis
-    from bevelrotor.export.rigid import rigid_count
 
     red = model.reduced(speed)
-    return int(rigid_body_basis(red.M, red.K).shape[1]) - rigid_count(lm)
+    return int(rigid_body_basis(red.M, red.K).shape[1]) - train_rigid_modes(model, speed)
+
+
+def train_rigid_modes(model, speed: float) -> int:
+    """Rigid-body modes of the train *with* its journals (twist, axial slide): not the ports' business."""
+    from bevelrotor.analysis.modal import rigid_body_basis
+
+    base = model._model if isinstance(model, WithoutJournals) else model
+    red = base.reduced(speed)
+    return int(rigid_body_basis(red.M, red.K).shape[1])
 
 
 def bearing_parameters(model, speed: float) -> list[dict]:
