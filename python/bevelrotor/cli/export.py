@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import sys
@@ -209,6 +210,8 @@ def cmd_simulate(args):
         raise BevelRotorError(f"--alpha: only with --master newmark, not {args.master}")
     if args.alpha is not None and not (math.isfinite(args.alpha) and -1 / 3 <= args.alpha <= 0):
         raise BevelRotorError(f"--alpha {args.alpha:g}: the HHT parameter must lie in [-1/3, 0]")
+    if args.bearings == "nonlinear" and args.alpha:
+        raise BevelRotorError("--alpha: not with --bearings nonlinear (its stepper is Newmark's alpha = 0)")
     if args.bearings == "nonlinear" and args.master != "newmark":
         raise BevelRotorError(f"--bearings nonlinear: only with --master newmark, not {args.master}")
     if args.excitation == "unbalance" and args.bearings != "nonlinear":
@@ -225,13 +228,10 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
-        from bevelrotor.analysis import mesh_transient
+        from bevelrotor.analysis import mesh_runup, mesh_transient
 
-        if mesh_transient.has_periodic_mesh(model):
-            raise BevelRotorError(
-                "--bearings nonlinear: not with a periodic mesh (meshes.N.periodic) yet; "
-                "integrate one of the two nonlinearities at a time"
-            )
+        periodic = mesh_transient.has_periodic_mesh(model)  # the mesh and the journals in one Newton step
+        runner = functools.partial(mesh_runup.run, bearings="nonlinear") if periodic else None
         pr = Progress("simulate", int(round(args.duration / args.step)), quiet=args.quiet or args.json)
         with _located(args.scenario):
             t, outs, info = fixed_speed(
@@ -244,9 +244,10 @@ def cmd_simulate(args):
                 amplitude=args.amplitude,
                 from_rest=args.from_rest,
                 progress=pr,
+                runner=runner,
             )
         pr.close()
-        run = Run(t, outs, "newmark, nonlinear journal bearings")
+        run = Run(t, outs, "newmark, nonlinear journal bearings" + (", periodic mesh" if runner else ""))
         u_name, M0, omega = info["input"], info["amplitude"], info["omega"]
         x0 = None if args.from_rest else {}
     elif args.master in ("newmark", "exact", "auto"):
@@ -263,8 +264,6 @@ def cmd_simulate(args):
 
         with _located(args.scenario):
             if mesh_transient.has_periodic_mesh(model):  # k(t), e(t), backlash: its own integrator (issue 18)
-                if args.alpha:
-                    raise BevelRotorError("--alpha: a periodic mesh is integrated with Newmark's alpha = 0 only")
                 if args.master == "exact":
                     raise BevelRotorError(
                         "--master exact: a periodic mesh makes the model time-varying (no exact map); "
@@ -279,6 +278,7 @@ def cmd_simulate(args):
                     amplitude=args.amplitude,
                     from_rest=args.from_rest,
                     progress=pr,
+                    alpha=args.alpha or 0.0,
                 )
             else:
                 tr, envelope, info = torque_run(
