@@ -40,11 +40,11 @@ def _speed(v, what="--speed"):
 
 def export_model(args, sc, model, speed):
     """The model to export (full or reduced) and a summary of what it is (for the CLI)."""
-    from bevelrotor.export import reduce
+    from bevelrotor.export import mesh_fmu, reduce
     from bevelrotor.export.statespace import from_scenario
 
-    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None)
-    fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
+    fc, pk = mesh_fmu.export_options(sc, model, args)  # --max-frequency; a periodic mesh: the FMU only
+    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None, **pk)
     info = {"states_full": lm.nx}
     if fc is not None:
         full = lm
@@ -483,11 +483,8 @@ def register(sub):
     sp = sub.add_parser("export", help="write the state space as an FMU (FMI 2.0 ME+CS) and Modelica")
     sp.add_argument("scenario")
     sp.add_argument("--speed", type=float, help="rpm of rotor 1 (the operating point; not with --scheduled)")
-    sp.add_argument(
-        "--scheduled",
-        action="store_true",
-        help="speed-scheduled run-up FMU: rotor-1 speed as an input over --from..--to rpm",
-    )
+    sp.add_argument("--scheduled", action="store_true", help="run-up FMU: rotor-1 speed an input over --from..--to rpm")
+    sp.add_argument("--mesh-steps", type=int, metavar="N", help="periodic mesh: CS sub-steps per mesh period (2048)")
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(

@@ -171,8 +171,13 @@ def _c_array(ctype: str, name: str, values: list[str], per_line: int = 4, commen
 
 
 def _sources(model: LinearModel, fmi_version: int) -> tuple:
-    """The hand-written sources of ``model``'s FMU (a scheduled model adds ``br_sched.[ch]``)."""
-    return GLUE_SOURCES[fmi_version] + (("br_sched.c", "br_sched.h") if model.schedule is not None else ())
+    """The hand-written sources of ``model``'s FMU (a scheduled model adds ``br_sched.[ch]``, a
+    periodic mesh ``br_mesh.[ch]``)."""
+    return (
+        GLUE_SOURCES[fmi_version]
+        + (("br_sched.c", "br_sched.h") if model.schedule is not None else ())
+        + (("br_mesh.c", "br_mesh.h") if getattr(model, "mesh", None) is not None else ())
+    )
 
 
 def _glue_digest(fmi_version: int, model: LinearModel | None = None) -> str:
@@ -226,6 +231,8 @@ def model_guid(model: LinearModel, fmi_version: int = 2) -> str:
         content["parameters"] = [[c.name, float(c.value).hex(), c.unit, c.description] for c in model.parameters]
         content["input_start"] = hx(model.input_start)
         content["schedule"] = None if model.schedule is None else model.schedule.digest()
+    if getattr(model, "mesh", None) is not None:
+        content["mesh"] = model.mesh.digest()
     digest = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()
     return "{%s-%s-%s-%s-%s}" % (digest[:8], digest[8:12], digest[12:16], digest[16:20], digest[20:32])  # noqa: UP031 (the braces of a GUID)
 
@@ -238,6 +245,27 @@ def render_model_description(model: LinearModel, guid: str | None = None, fmi_ve
     """The ``modelDescription.xml`` for ``model`` (string), FMI 2.0 or 3.0."""
     fmi_version = _check_version(fmi_version)
     return fmi_xml.render_model_description(model, guid or model_guid(model, fmi_version), fmi_version)
+
+
+def _mesh_header_lines(mt) -> list[str]:
+    """``model_data.h`` lines of a periodic mesh (:class:`bevelrotor.export.mesh_fmu.MeshTable`)."""
+
+    def arr(name, vals, what):
+        return _c_array("double", name, [_num(x) for x in np.asarray(vals, float).ravel()] or ["0.0"], 4, what)
+
+    return [
+        "/* periodic gear mesh (bevelrotor.export.mesh_fmu): s = -(k - k0) c.x + k e along b */",
+        "#define MODEL_MESH 1",
+        f"#define MODEL_MESH_NH {len(mt.k) - 1}",
+        f"#define MODEL_MESH_OMEGA {_num(mt.omega_m)}",
+        f"#define MODEL_MESH_MAX_STEP {_num(mt.max_step)}",
+        arr("MODEL_MESH_K", np.column_stack([mt.k.real, mt.k.imag]), "k_m [N/m] (re, im), m = 0..NH"),
+        arr("MODEL_MESH_E", np.column_stack([mt.e.real, mt.e.imag]), "e_m [m] (re, im), m = 0..NH"),
+        arr("MODEL_MESH_B", mt.b, "b: state column of a unit force along the line of action"),
+        arr("MODEL_MESH_C", mt.c, "c: c . x = mesh deflection w . q [m]"),
+        arr("MODEL_MESH_Y", mt.ym, "y_m: output column of s"),
+        "",
+    ]
 
 
 def render_model_data_header(model: LinearModel, guid: str | None = None, fmi_version: int = 2) -> str:
@@ -289,6 +317,10 @@ def render_model_data_header(model: LinearModel, guid: str | None = None, fmi_ve
         lines += model.schedule.header_lines(model, guid)
     else:
         lines += ["#define MODEL_SCHED 0", ""]
+    if getattr(model, "mesh", None) is not None:
+        lines += _mesh_header_lines(model.mesh)
+    else:
+        lines += ["#define MODEL_MESH 0", ""]
     for k, v in VR_KINDS.items():
         lines.append(f"#define BR_VR_{k.upper()} {v}")
     lines += [
