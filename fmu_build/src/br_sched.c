@@ -40,6 +40,10 @@
 #define BR_RESTRICT restrict
 #endif
 
+#ifndef MODEL_SCHED_MESH
+#define MODEL_SCHED_MESH 0
+#endif
+
 typedef char br_check_sched_nx[(MODEL_NX == MODEL_SCHED_NQ + 1) ? 1 : -1];
 typedef char br_check_sched_ncol[(MODEL_SCHED_NCOL == MODEL_SCHED_NQ + 2 * MODEL_SCHED_NL + 2 * MODEL_NU) ? 1 : -1];
 
@@ -59,6 +63,15 @@ typedef struct {
     int blockValid;
     unsigned blockLeft;
     double blockAlpha, blockSpeed, nextSpeed;
+#if MODEL_SCHED_MESH
+    double *Ab;  /* NH x NQ: lower rows of A (+ alpha D_v) frozen for the current Newmark block */
+    double *Sn;  /* NH x NH work: I - h/2 A_v - h^2/4 A_q, overwritten by its factors */
+    double *Qn;  /* NH x (NH + 1): [S^-1 | S^-1 M^-1 w] */
+    double acc[MODEL_SCHED_NQ / 2]; /* the Newmark acceleration carried between steps */
+    double qt[MODEL_SCHED_NQ];      /* [q~; v~] predictors */
+    double rn[MODEL_SCHED_NQ / 2];
+    int accValid;
+#endif
 } BrSched;
 
 
@@ -140,6 +153,17 @@ int br_sched_load(BrModel *m, const char *fn, const char *location, int isUri)
         s->Eb = (double *)m->calloc_fn(NQ * NQ, sizeof(double));
         s->F = (double *)m->calloc_fn(NQ * NF, sizeof(double));
     }
+#if MODEL_SCHED_MESH
+    if (m->cs) {
+        s->Ab = (double *)m->calloc_fn(NH * NQ, sizeof(double));
+        s->Sn = (double *)m->calloc_fn(NH * NH, sizeof(double));
+        s->Qn = (double *)m->calloc_fn(NH * (NH + 1u), sizeof(double));
+        if (!s->Ab || !s->Sn || !s->Qn) {
+            fclose(f);
+            return br_fail(m, "%s: out of memory for the mesh step", fn);
+        }
+    }
+#endif
     if (!s->Alow || (m->cs && (!s->PE || !s->PF || !s->Eb || !s->F))) {
         fclose(f);
         return br_fail(m, "%s: out of memory for the schedule tables", fn);
@@ -165,6 +189,11 @@ void br_sched_destroy(BrModel *m)
     if (s->PF) m->free_fn(s->PF);
     if (s->Eb) m->free_fn(s->Eb);
     if (s->F) m->free_fn(s->F);
+#if MODEL_SCHED_MESH
+    if (s->Ab) m->free_fn(s->Ab);
+    if (s->Sn) m->free_fn(s->Sn);
+    if (s->Qn) m->free_fn(s->Qn);
+#endif
     m->free_fn(s);
     m->sched = NULL;
 }
@@ -177,11 +206,17 @@ void br_sched_reset(BrModel *m)
     for (k = 0; k < 2 * NL; ++k) s->par[k] = MODEL_PARAM_DEFAULT[k];
     m->u[IW] = MODEL_SCHED_SPEEDS[0];
     s->blockValid = 0;
+#if MODEL_SCHED_MESH
+    s->accValid = 0;
+#endif
 }
 
 void br_sched_invalidate(BrModel *m)
 {
     if (S(m)) S(m)->blockValid = 0;
+#if MODEL_SCHED_MESH
+    if (S(m)) S(m)->accValid = 0; /* a restored state: the acceleration from its equation again */
+#endif
 }
 
 int br_sched_check_input(BrModel *m, const char *fn, size_t k, double value)
@@ -283,8 +318,10 @@ static void accel_term(const double *q, double *v, double c)
     }
 }
 
+#if !MODEL_SCHED_MESH
 /* the kick x <- (I + c D) x, D = [[0, 0], [Dv, 0]] (exact: D^2 = 0) */
 static void accel_kick(double *x, double c) { accel_term(x, x + NH, c); }
+#endif
 
 /* Re(gamma_l), Im(gamma_l): the complex force amplitude of load l at speed w, rate a, angle phi */
 static void gamma_of(const BrSched *s, size_t l, double w, double a, double phi, double *gr,
@@ -301,6 +338,59 @@ static void gamma_of(const BrSched *s, size_t l, double w, double a, double phi,
     *gr = ar * pr - ai * pi;
     *gi = ar * pi + ai * pr;
 }
+
+
+#if MODEL_SCHED_MESH
+/* ------------------------------------------------------------------------- */
+/* periodic mesh (bevelrotor.export.sched_mesh): u = -(k(tau) - k0) w.q + k(tau) e(tau) along
+ * M^-1 w, tau = MODEL_SCHED_MESH_ORDER phi                                                      */
+
+/* tau - 2 pi n in [-pi, pi] (Cody-Waite, as br_mesh.c) so that m tau stays where br_sincos is exact */
+#define BR_2PI_HI 6.283185482025146484375
+#define BR_2PI_LO (-1.748455600074497e-07)
+static double reduce_angle(double tau)
+{
+    double n = tau * 0.15915494309189533577;
+    if (!(n > -1e15 && n < 1e15)) return tau;
+    n = n >= 0.0 ? (double)(long long)(n + 0.5) : -(double)(long long)(0.5 - n);
+    return (tau - n * BR_2PI_HI) - n * BR_2PI_LO;
+}
+
+/* k(tau) - k0 and e(tau) at the rotor-1 angle phi (PeriodicMesh._eval: c0 + 2 Re sum c_m e^{i m tau}) */
+static void mesh_series(double phi, double *dk, double *e)
+{
+    const double tau = reduce_angle(MODEL_SCHED_MESH_ORDER * phi);
+    double sk = 0.0, se = 0.0;
+    unsigned k;
+    for (k = 1; k <= (unsigned)MODEL_SCHED_MESH_NH; ++k) {
+        const double kr = MODEL_SCHED_MESH_K[2 * k], ki = MODEL_SCHED_MESH_K[2 * k + 1];
+        const double er = MODEL_SCHED_MESH_E[2 * k], ei = MODEL_SCHED_MESH_E[2 * k + 1];
+        double sn, c;
+        if (kr == 0.0 && ki == 0.0 && er == 0.0 && ei == 0.0) continue;
+        br_sincos(tau * (double)k, &sn, &c);
+        sk += c * kr - sn * ki;
+        se += c * er - sn * ei;
+    }
+    *dk = 2.0 * sk;
+    *e = MODEL_SCHED_MESH_E[0] + 2.0 * se;
+}
+
+static double wdot(const double *q)
+{
+    size_t j;
+    double d = 0.0;
+    for (j = 0; j < NH; ++j) d += MODEL_SCHED_MESH_W[j] * q[j];
+    return d;
+}
+
+/* the mesh force u [N] at angle phi and displacements q */
+static double mesh_force(double phi, const double *q)
+{
+    double dk, e;
+    mesh_series(phi, &dk, &e);
+    return -dk * wdot(q) + (MODEL_SCHED_MESH_K[0] + dk) * e;
+}
+#endif
 
 void br_sched_derivatives(const BrModel *m, double *dx)
 {
@@ -332,11 +422,18 @@ void br_sched_derivatives(const BrModel *m, double *dx)
         for (i = 0; i < NH; ++i)
             dx[NH + i] += gr * MODEL_SCHED_LOAD_BR[l * NH + i] - gi * MODEL_SCHED_LOAD_BI[l * NH + i];
     }
+#if MODEL_SCHED_MESH
+    {
+        const double um = mesh_force(phi, m->x);
+        for (i = 0; i < NH; ++i) dx[NH + i] += MODEL_SCHED_MESH_BV[i] * um;
+    }
+#endif
 }
 
 /* ------------------------------------------------------------------------- */
 /* Co-Simulation                                                             */
 
+#if !MODEL_SCHED_MESH /* the exponential integrator (a periodic mesh steps with Newmark below) */
 /* cubic Lagrange weights at nodes 0, 1/3, 2/3, 1 */
 static void lagrange(double t, double wt[4])
 {
@@ -451,6 +548,128 @@ static int substep(BrModel *m, const char *fn, double t0, double h, double w0, d
     s->nextSpeed = w0 + a * h;
     return 0;
 }
+#endif
+
+#if MODEL_SCHED_MESH
+/* Newmark (average acceleration) Co-Simulation with the periodic mesh: the step of
+ * bevelrotor.analysis.mesh_runup / nonlinear_newmark.march in M^-1-scaled form.  Per block of
+ * MODEL_SCHED_REFREEZE steps the lower rows A_b = [A_q | A_v] (the grid's cubic Lagrange blend at
+ * the block's midpoint speed, A_q += alpha D_v) and S = I - h/2 A_v - h^2/4 A_q; per step
+ *     q~ = q + h v + h^2/4 a,   v~ = v + h/2 a,
+ *     S a1 = A_q q~ + A_v v~ + f(t1) + M^-1 w u1,   u1 = -dk1 w.(q~ + h^2/4 a1) + k1 e1,
+ *     q1 = q~ + h^2/4 a1,   v1 = v~ + h/2 a1,
+ * u1 solved exactly (it is linear in full contact: Sherman-Morrison on S^-1 M^-1 w). */
+
+/* r = A_b x + sum_l Re(gamma_l) b_l + B_v u: the velocity rows without the mesh */
+static void nm_rhs(const BrSched *s, const double *x, double w, double a, double phi, const double *u, double *r)
+{
+    size_t i, j, l;
+    double g[2 * MODEL_SCHED_NL];
+    for (l = 0; l < NL; ++l) gamma_of(s, l, w, a, phi, &g[2 * l], &g[2 * l + 1]);
+    for (i = 0; i < NH; ++i) {
+        const double *Ar = s->Ab + i * NQ;
+        double acc = 0.0;
+        for (j = 0; j < NQ; ++j) acc += Ar[j] * x[j];
+        for (j = 0; j < NU_; ++j)
+            if (j != IW && j != IA) acc += MODEL_B[(NH + i) * MODEL_NU + j] * u[j];
+        for (l = 0; l < NL; ++l)
+            acc += g[2 * l] * MODEL_SCHED_LOAD_BR[l * NH + i] - g[2 * l + 1] * MODEL_SCHED_LOAD_BI[l * NH + i];
+        r[i] = acc;
+    }
+}
+
+static int nm_block(BrModel *m, const char *fn, double wb, double a, double h)
+{
+    BrSched *s = S(m);
+    const double gh = 0.5 * h, bh2 = 0.25 * h * h;
+    double wt[4];
+    size_t nw, c, i, j;
+    const size_t k0 = grid_stencil(wb, wt, &nw);
+    for (i = 0; i < NH * NQ; ++i) s->Ab[i] = 0.0;
+    for (c = 0; c < nw; ++c) {
+        const double *T = s->Alow + (k0 + c) * NH * NQ;
+        for (i = 0; i < NH * NQ; ++i) s->Ab[i] += wt[c] * T[i];
+    }
+    for (i = 0; i < NH; ++i) {
+        for (j = 0; j < NH; ++j) s->Ab[i * NQ + j] += a * MODEL_SCHED_DV[i * NH + j];
+        for (j = 0; j < NH; ++j) {
+            s->Sn[i * NH + j] = (i == j ? 1.0 : 0.0) - gh * s->Ab[i * NQ + NH + j] - bh2 * s->Ab[i * NQ + j];
+            s->Qn[i * (NH + 1) + j] = i == j ? 1.0 : 0.0;
+        }
+        s->Qn[i * (NH + 1) + NH] = MODEL_SCHED_MESH_BV[i];
+    }
+    if (br_solve_n(NH, s->Sn, NH + 1, s->Qn, 1e-14) != 0)
+        return br_fail(m, "%s: the Newmark step matrix is singular at %.6g rad/s", fn, wb);
+    return 0;
+}
+
+static int substep_newmark(BrModel *m, const char *fn, double t0, double h, double w0, double a)
+{
+    BrSched *s = S(m);
+    const double lo = MODEL_SCHED_SPEEDS[0], hi = MODEL_SCHED_SPEEDS[NG - 1];
+    const double gh = 0.5 * h, bh2 = 0.25 * h * h, phi = m->x[PHI];
+    const double w1 = w0 + a * h, phi1 = phi + w0 * h + 0.5 * a * h * h;
+    double u1[MODEL_NU + 1], dk, e, d0, wz, um;
+    size_t i, j;
+    const double wm = w0 + 0.5 * a * h;
+    if (!(wm >= lo * (1 - 1e-9) && wm <= hi * (1 + 1e-9)))
+        return br_fail(m,
+                    "%s: the speed %.6g rad/s (%.6g rpm) at t = %.9g s (%s ramped by alpha = %g "
+                    "rad/s2) is outside the speed grid %.6g..%.6g rpm of this FMU",
+                    fn, wm, wm * 30 / BR_PI, t0 + 0.5 * h, MODEL_VR_NAME[MODEL_SCHED_VR_SPEED], a,
+                    lo * 30 / BR_PI, hi * 30 / BR_PI);
+    if (!s->blockValid || s->blockLeft == 0 || a != s->blockAlpha ||
+        dabs(w0 - s->nextSpeed) > 1e-9 * (dabs(w0) + 1.0)) {
+        /* a new block: the linear part frozen at the speed of its midpoint (march's blocks) */
+        double wb = w0 + 0.5 * a * h * (double)MODEL_SCHED_REFREEZE;
+        if (wb < lo) wb = lo;
+        if (wb > hi) wb = hi;
+        if (!s->blockValid || wb != s->blockSpeed || a != s->blockAlpha) {
+            if (nm_block(m, fn, wb, a, h)) return 1;
+        }
+        s->blockSpeed = wb;
+        s->blockValid = 1;
+        s->blockLeft = MODEL_SCHED_REFREEZE;
+        s->blockAlpha = a;
+    }
+    if (!s->accValid) {
+        /* consistent start: the acceleration of the equation at t0 (march's a0, first block) */
+        nm_rhs(s, m->x, w0, a, phi, m->u, s->acc);
+        um = mesh_force(phi, m->x);
+        for (i = 0; i < NH; ++i) s->acc[i] += MODEL_SCHED_MESH_BV[i] * um;
+        s->accValid = 1;
+    }
+    for (i = 0; i < NH; ++i) {
+        s->qt[i] = m->x[i] + h * m->x[NH + i] + bh2 * s->acc[i];
+        s->qt[NH + i] = m->x[NH + i] + gh * s->acc[i];
+    }
+    for (j = 0; j < NU_; ++j) u1[j] = (j == IW || j == IA) ? 0.0 : m->u[j] + m->du[j] * h;
+    nm_rhs(s, s->qt, w1, a, phi1, u1, s->rn);
+    for (i = 0; i < NH; ++i) {
+        const double *Qr = s->Qn + i * (NH + 1);
+        double acc = 0.0;
+        for (j = 0; j < NH; ++j) acc += Qr[j] * s->rn[j];
+        s->acc[i] = acc; /* a0 = S^-1 r */
+    }
+    d0 = wdot(s->qt) + bh2 * wdot(s->acc);
+    wz = 0.0;
+    for (i = 0; i < NH; ++i) wz += MODEL_SCHED_MESH_W[i] * s->Qn[i * (NH + 1) + NH];
+    mesh_series(phi1, &dk, &e);
+    um = (-dk * d0 + (MODEL_SCHED_MESH_K[0] + dk) * e) / (1.0 + dk * bh2 * wz);
+    for (i = 0; i < NH; ++i) {
+        s->acc[i] += s->Qn[i * (NH + 1) + NH] * um;
+        m->x[i] = s->qt[i] + bh2 * s->acc[i];
+        m->x[NH + i] = s->qt[NH + i] + gh * s->acc[i];
+    }
+    if (!br_all_finite(NQ, m->x)) return br_fail(m, "%s: state became non-finite at t = %.17g", fn, t0 + h);
+    m->x[PHI] = phi1;
+    for (j = 0; j < NU_; ++j)
+        if (j != IW && j != IA) m->u[j] += m->du[j] * h;
+    s->blockLeft--;
+    s->nextSpeed = w1;
+    return 0;
+}
+#endif
 
 int br_sched_do_step(BrModel *m, const char *fn, double tc, double h)
 {
@@ -466,7 +685,11 @@ int br_sched_do_step(BrModel *m, const char *fn, double tc, double h)
                     fn, h, h0);
     for (k = 0; k < n; ++k) {
         const double t0 = tc + (double)k * h0;
+#if MODEL_SCHED_MESH
+        if (substep_newmark(m, fn, t0, h0, w0 + a * (double)k * h0, a)) return 1;
+#else
         if (substep(m, fn, t0, h0, w0 + a * (double)k * h0, a)) return 1;
+#endif
     }
     m->u[IW] = w0 + a * (double)n * h0; /* the speed input at the end of its ramp */
     return 0;

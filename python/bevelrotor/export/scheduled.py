@@ -37,11 +37,13 @@ import numpy as np
 from scipy import linalg
 
 from bevelrotor import BevelRotorError
+from bevelrotor.analysis import nonlinear_newmark as nm
 from bevelrotor.analysis import runup as ru
 from bevelrotor.analysis.runup_step import PROP_TOL, Propagators
 from bevelrotor.analysis.speed_grid import build_grid
 from bevelrotor.export.description import Constant, DefaultExperiment, LinearModel, Port
 from bevelrotor.export.fmi_xml import num
+from bevelrotor.export.sched_mesh import sched_mesh
 
 RESOURCE = "sched.bin"
 MAGIC = b"BRSCHED1"
@@ -107,6 +109,7 @@ class Schedule:
     alpha_input: int
     step: float
     refreeze: int = ru.REFREEZE
+    mesh: object = None  # a periodic mesh (:class:`bevelrotor.export.sched_mesh.SchedMesh`): Newmark CS
 
     @property
     def nq(self) -> int:
@@ -132,6 +135,8 @@ class Schedule:
             h.update(np.ascontiguousarray(a, "<f8").tobytes())
         h.update(np.ascontiguousarray(self.grid.accel_block(), "<f8").tobytes())
         h.update(repr((self.speed_input, self.alpha_input, float(self.step).hex(), self.refreeze)).encode())
+        if self.mesh is not None:
+            h.update(self.mesh.digest())
         return h.hexdigest()
 
     def write_resource(self, folder, guid: str) -> None:
@@ -171,7 +176,7 @@ class Schedule:
             arr("MODEL_SCHED_LOAD_BI", self.b[n:].imag.T, "Im b_l (velocity rows), per load"),
             arr("MODEL_PARAM_DEFAULT", [p.value for p in model.parameters], "parameter defaults"),
             "",
-        ]
+        ] + ([] if self.mesh is None else self.mesh.header_lines(arr) + [""])
 
     def derivative_dependencies(self, model: LinearModel, by_kind: dict, key: str) -> dict:
         """ModelStructure of the derivatives: der(q) = v; der(v) on q, v, phi, omega, alpha
@@ -182,6 +187,8 @@ class Schedule:
         for A in self.alow():
             pattern |= A != 0
         loaded = np.any(self.b[n:] != 0, axis=1)
+        if self.mesh is not None:  # k(order phi), e(order phi): the mesh rows depend on phi
+            loaded = loaded | (self.mesh.bv != 0)
         kicked = np.any(self.grid.accel_block() != 0, axis=1)
         out = {}
 
@@ -241,12 +248,6 @@ def scheduled_model(
     from bevelrotor.export.statespace import final_outputs, linear_model, speed_tag
 
     check_export_size(model, "export --scheduled")
-    for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None:  # issue 18: never silently the mean mesh
-            raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: export --scheduled has no periodic mesh (not "
-                "implemented): export the fixed-speed FMU (--speed), or remove the table for the mean mesh"
-            )
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise BevelRotorError(f"--from {lo / RPM:g} --to {hi / RPM:g}: the scheduled FMU needs 0 < from < to [rpm]")
     if not (np.isfinite(step) and step > 0):
@@ -262,9 +263,18 @@ def scheduled_model(
             "unbalance node (set its m e and phase as FMU parameters)"
         )
     grid = build_grid(model, lo, hi)
+    mesh = sched_mesh(model, grid, hi, step)
     ins, outs = ports.resolve(sc, model, grid.speeds[0], inputs, outputs)
     outs = final_outputs(model, ins, (), outs)
     keep, drop, _ = _constant_rows(model, grid.speeds[0], grid.speeds[-1], ins, outs)
+    if mesh is not None:  # its force row is the mean mesh's: the tooth force would need k(tau), e(tau)
+        own = [o for o in keep if o.kind == "mesh" and o.target in (mesh.mesh_index, (mesh.mesh_index,))]
+        keep, drop = [o for o in keep if o not in own], own + drop
+        if own and (bool(outputs) or (getattr(sc, "export", None) or {}).get("outputs") is not None):
+            raise BevelRotorError(
+                f"--output mesh_force:{mesh.mesh_index + 1}: the periodic mesh's tooth force is not an output "
+                "of the scheduled FMU (its row is the mean mesh's); export the mesh deflection's DOFs instead"
+            )
     explicit = bool(outputs) or (getattr(sc, "export", None) or {}).get("outputs") is not None
     if drop and explicit:
         raise BevelRotorError(
@@ -303,7 +313,9 @@ def scheduled_model(
         ),
     ) + tuple(fixed.inputs)
     props = InputPropagators(grid, b, nu, step, B[:nq]).build(grid.speeds[0], grid.speeds[-1], progress)
-    sched = Schedule(grid, props, b, nu, np.array([load.ratio]), 0, 1, step)
+    # a periodic mesh steps as mesh_runup (nonlinear_newmark's blocks), else as the exponential run-up
+    refreeze = ru.REFREEZE if mesh is None else nm.REFREEZE
+    sched = Schedule(grid, props, b, nu, np.array([load.ratio]), 0, 1, step, refreeze=refreeze, mesh=mesh)
     params = (
         Constant(
             "unbalance1_me",
@@ -332,6 +344,11 @@ def scheduled_model(
     )
     if drop:
         desc += f"; {len(drop)} speed-dependent output(s) (reactions, constraint forces) not exported"
+    if mesh is not None:
+        desc += (
+            f"; periodic mesh {mesh.mesh_index + 1} k(tau), e(tau) with tau = {mesh.order:g} phi "
+            "(Co-Simulation: Newmark average acceleration, as analysis.mesh_runup)"
+        )
     lm = LinearModel(
         ident,
         A,
@@ -353,7 +370,8 @@ def scheduled_model(
         constants=(
             Constant("speed_from_rpm", rpm_lo, "rpm", "lowest speed of the grid [rpm]"),
             Constant("speed_to_rpm", rpm_hi, "rpm", "highest speed of the grid [rpm]"),
-        ),
+        )
+        + (() if mesh is None else mesh.constants()),
         parameters=params,
         input_start=np.r_[grid.speeds[0], np.zeros(nu_all - 1)],
         flanges=fixed.flanges,
