@@ -113,6 +113,21 @@ def reference(built):
 
 
 @pytest.mark.parametrize("version", [2, 3])
+def test_validator_clean_and_mesh_rows_depend_on_the_angle(built, version):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(built.fmu[version])) == []
+    md = built.md[2]
+    phi = next(i for i, v in enumerate(md.modelVariables) if v.name == "phi")
+    n = (built.lm.nx - 1) // 2
+    rows = [d for d in md.derivatives if d.variable.name.startswith("der(v")]
+    mesh_rows = np.flatnonzero(built.lm.schedule.mesh.bv)
+    assert len(mesh_rows) > 0 and len(rows) == n
+    for i in mesh_rows:
+        assert md.modelVariables[phi] in rows[i].dependencies
+
+
+@pytest.mark.parametrize("version", [2, 3])
 def test_cs_runup_with_periodic_mesh_equals_python_mesh_runup_to_1e8(built, reference, version):
     prof, r = reference
     N = int(round(T / H))
