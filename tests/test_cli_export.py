@@ -20,7 +20,7 @@ def run(*args):
 @pytest.fixture(scope="module")
 def reduced_export(tmp_path_factory):
     d = tmp_path_factory.mktemp("cli_export")
-    # README's SSP command: the real operating point (1 MW) and a thrust bearing on rotor 2
+    # README's SSP command: the real operating point (1 MW); --ssp adds the thrust bearing on rotor 2
     r = run(
         "export",
         SC,
@@ -28,8 +28,6 @@ def reduced_export(tmp_path_factory):
         "2800",
         "--power",
         "1e6",
-        "--axial-support",
-        "8:1e9",
         "--max-frequency",
         "300",
         "--fmu",
@@ -41,6 +39,7 @@ def reduced_export(tmp_path_factory):
         "--json",
     )
     assert r.returncode == 0, r.stderr
+    assert "rotor2 slides axially: the SSP holds it with a thrust bearing at node 8, k = 1e+09 N/m" in r.stderr
     return d, json.loads(r.stdout)
 
 
@@ -51,6 +50,7 @@ def test_export_json_names_the_operating_point_and_the_reduction(reduced_export)
     assert res["parameters"]["power_W"] == pytest.approx(1e6)
     assert res["parameters"]["torque_Nm"] == pytest.approx(1e6 / (2800 * np.pi / 30))
     assert res["rigid_body_modes"] == 1  # the twist only: the thrust bearing holds rotor 2 axially
+    assert res["thrust_bearings"] == [{"rotor": "rotor2", "node": 8, "k_N_m": 1e9}]
     assert res["inputs"] == ["n4_torque", "n8_torque"]
     assert res["states"] < res["states_full"] == 92
     assert res["fastest_eigenvalue_hz"] <= 300.0
@@ -98,7 +98,20 @@ def test_nothing_is_overwritten_without_force(reduced_export):
 
 def test_ssp_of_a_sliding_rotor_or_a_mismatched_load_is_refused_in_one_line(tmp_path):
     out = tmp_path / "x.ssp"
-    r = run("export", SC, "--speed", "2800", "--power", "1e6", "--max-frequency", "300", "--ssp", str(out))
+    r = run(
+        "export",
+        SC,
+        "--speed",
+        "2800",
+        "--power",
+        "1e6",
+        "--max-frequency",
+        "300",
+        "--ssp",
+        str(out),
+        "--axial-support",
+        "none",
+    )
     assert r.returncode == 2 and r.stderr.count("\n") == 1
     assert "free axial slide of rotor2" in r.stderr and "--axial-support 8:K" in r.stderr
     r = run("export", SC, "--speed", "2800", "--torque", "1", "--power", "1e6", "--ssp", str(out))

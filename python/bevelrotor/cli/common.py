@@ -107,20 +107,44 @@ def _load(args):
     from bevelrotor.system import RotorTrain
 
     sc = load_scenario(args.scenario, args.set or [])
-    if any(getattr(args, k, None) is not None for k in ("torque", "power", "axial_support")):
+    axial = getattr(args, "axial_support", None)
+    refuse_slide = axial is not None and str(axial).strip().lower() == "none"  # --axial-support none
+    if refuse_slide:
+        axial = None
+    speed = getattr(args, "speed", None)
+    speed = speed * math.pi / 30 if speed and math.isfinite(speed) and speed > 0 else None
+    if any(getattr(args, k, None) is not None for k in ("torque", "power")) or axial is not None:
         from bevelrotor.export import operating_point  # export's operating point: --torque, --power, --axial-support
 
-        speed = getattr(args, "speed", None)
         sc = operating_point.apply(
             sc,
-            speed=speed * math.pi / 30 if speed else None,
+            speed=speed,
             torque=getattr(args, "torque", None),
             power=getattr(args, "power", None),
-            axial_support=getattr(args, "axial_support", None),
+            axial_support=axial,
         )
     model = RotorTrain(sc.train)
     check_model_size(model, getattr(args, "command", None))
+    if getattr(args, "ssp", None) and axial is None and not refuse_slide and speed is not None:
+        sc, model = _default_thrust_bearing(args, sc, model, speed)
     return sc, model
+
+
+def _default_thrust_bearing(args, sc, model, speed):
+    """--ssp of a rotor that slides axially: add the default thrust bearing and say so in one line
+    (:mod:`bevelrotor.export.thrust_bearing`)."""
+    from bevelrotor.export import operating_point, thrust_bearing
+    from bevelrotor.system import RotorTrain
+
+    with _located(args.scenario):
+        tbs = thrust_bearing.choose(model, speed, thrust_bearing.load_node(sc, model, speed, args.input or None))
+    if not tbs:
+        return sc, model
+    for tb in tbs:
+        sc = operating_point.apply(sc, axial_support=tb.text, support_name=thrust_bearing.DEFAULT_NAME)
+        print(f"bevelrotor: {tb.line()}", file=sys.stderr)
+    args.thrust_bearings = [{"rotor": tb.rotor, "node": tb.node, "k_N_m": tb.k} for tb in tbs]
+    return sc, RotorTrain(sc.train)
 
 
 def _finite(o, where=""):

@@ -96,6 +96,7 @@ def cmd_export(args):
         else {"input": lm.source.input, "amplitude": lm.source.amplitude, "omega_rad_s": lm.source.omega},
         "default_experiment": None if lm.default_experiment is None else vars(lm.default_experiment),
         "rigid_body_modes": lm.meta.get("rigid_body_modes", 0),
+        "thrust_bearings": getattr(args, "thrust_bearings", []),
         **info,
     }
     if args.fmu:
@@ -508,7 +509,7 @@ def register(sub):
         "--axial-support",
         metavar="NODE:K",
         help="add a thrust bearing: axial spring K [N/m] at NODE (= [[supports]] kind = 'spring', "
-        "direction = 'z'); an SSP refuses a rotor that slides axially without one",
+        "direction = 'z'); --ssp adds one by default to a rotor that slides axially (none: refuse it)",
     )
     sp.add_argument(
         "--power-tolerance",

@@ -21,7 +21,10 @@ window of whole source periods (so that the periodic part of every mean cancels)
   the gear ratio Omega_2 / Omega_1 (3 for the paper: both the operating point and the perturbed
   point turn at the ratio; a drift of an axial slide shows as a ratio that decays);
 * power balance: P_drive = P_load + P_diss + dE/dt, with P_drive = (tau_motor + source) omega_drive,
-  P_load = -tau_load omega_load (perturbation torques times perturbation speeds). Over whole
+  P_load = -tau_load omega_load (perturbation torques times perturbation speeds), measured as the
+  energy each port delivers over a step (the held torque times the exact angle increment
+  phi_k+1 - phi_k of the flange, divided by h; the sample product tau_k omega_k is off by O(w h))
+  and averaged by a least-squares fit of [1, cos wt, sin wt, cos 2wt, sin 2wt] (:func:`_periodic_mean`). Over whole
   periods of the periodic steady state dE/dt averages to zero (E the stored energy at the window
   ends is the same), the constant part of the motion (rigid rotation at the new speed, static
   twist) dissipates nothing, and the periodic part dissipates P_diss = 1/2 Re sum_p conj(U_p) W_p
@@ -356,6 +359,30 @@ def harmonic_dissipation(spec: SystemSpec) -> float:
     return p
 
 
+def _source_omega(spec: SystemSpec) -> float | None:
+    rot = spec.components[ROTOR]
+    if rot.source is None:
+        return None
+    return float(spec.parameters.get(ROTOR, {}).get("source_omega", rot.source.omega))
+
+
+def _periodic_mean(p: np.ndarray, t: np.ndarray, omega: float | None) -> float:
+    """Mean of a power sequence in the periodic steady state of a source at ``omega`` [rad/s].
+
+    Torque and speed are each a constant (the set-point step's new steady speed) plus a term at
+    omega, so their product is a constant plus terms at omega and 2 omega. A window of whole
+    periods cannot be whole steps as well, and the half-step left over lets those terms leak into
+    a plain mean; they are large: the source's 100 N m times the speed step's 1.5 rad/s is 73 W of
+    oscillating power beside a 0.24 W mean for the unloaded paper train. The least-squares fit of
+    [1, cos wt, sin wt, cos 2wt, sin 2wt] removes them exactly.
+    """
+    if not omega:
+        return float(np.mean(p))
+    wt = omega * t
+    X = np.column_stack([np.ones_like(t), np.cos(wt), np.sin(wt), np.cos(2 * wt), np.sin(2 * wt)])
+    return float(np.linalg.lstsq(X, p, rcond=None)[0][0])
+
+
 def drivetrain_balance(run: LongRun, spec: SystemSpec) -> dict:
     """Speed ratio, power balance and axial drift of a long run (module docstring)."""
     rot = spec.components[ROTOR]
@@ -379,8 +406,18 @@ def drivetrain_balance(run: LongRun, spec: SystemSpec) -> dict:
     d_in = next(c.end_connector for c in spec.connections if c.start_element == MOTOR)
     ratio_ref = (speeds[l_in] / speeds[d_in]) if l_in in speeds and d_in in speeds else None
     ratio = mean(w_l) / mean(w_d)
-    p_drive = mean((tau_m + src) * w_d)
-    p_load = mean(-tau_l * w_l)
+    angles = {f.speed_output: f.angle_output for f in rot.flanges}
+    if angles.get(d_out) in yw[ROTOR] and angles.get(l_out) in yw[ROTOR]:
+        # the energy each port delivers over step k: the held torque times the exact angle increment
+        h = run.step
+        th_d, th_l = yw[ROTOR][angles[d_out]], yw[ROTOR][angles[l_out]]
+        p_m = tau_m[:-1] * np.diff(th_d) / h
+        p_s = 0.5 * (src[:-1] * w_d[:-1] + src[1:] * w_d[1:])  # the source is a continuous sine
+        p_drive = _periodic_mean(p_m + p_s, run.tw[:-1] + h / 2, _source_omega(spec))
+        p_load = _periodic_mean(-tau_l[:-1] * np.diff(th_l) / h, run.tw[:-1] + h / 2, _source_omega(spec))
+    else:
+        p_drive = mean((tau_m + src) * w_d)
+        p_load = mean(-tau_l * w_l)
     p_diss = harmonic_dissipation(spec)
     res = {
         "ratio": ratio,

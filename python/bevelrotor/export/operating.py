@@ -185,6 +185,15 @@ def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
         else ", transmitting no torque "
         "(bearings loaded by gravity only; [operating] torque or --torque/--power sets it)"
     )
+    thrust = [
+        s
+        for s in model.train.supports
+        if s.kind == "spring" and s.params.get("direction") == "z" and s.name.startswith("thrust bearing (")
+    ]
+    for s in thrust:
+        parts.append(
+            f"{s.name}: axial spring k = {s.params['k']:g} N/m, c = {s.params.get('c') or 0.0:g} N s/m at node {s.node}"
+        )
     if rig["count"]:
         parts.append(
             f"{rig['count']} rigid-body mode(s): "

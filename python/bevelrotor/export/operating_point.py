@@ -68,6 +68,7 @@ def apply(
     torque: float | None = None,
     power: float | None = None,
     axial_support: str | None = None,
+    support_name: str = THRUST_BEARING,
 ):
     """The scenario at the operating point given on the command line (a new, re-validated Scenario).
 
@@ -82,6 +83,9 @@ def apply(
         Transmitted power [W]: torque = power / speed.
     axial_support : str, optional
         ``NODE:K``: add a thrust bearing (axial spring K [N/m]) at NODE.
+    support_name : str
+        Its name in the scenario (the SSP export's default one says so,
+        :data:`bevelrotor.export.thrust_bearing.DEFAULT_NAME`).
     """
     if torque is None and power is None and not axial_support:
         return sc
@@ -117,7 +121,7 @@ def apply(
                     f"--axial-support {axial_support}: node {label} already has an axial "
                     f"support ({s.get('name') or s.get('kind')})"
                 )
-        sups.append({"name": THRUST_BEARING, "node": node, "kind": "spring", "direction": "z", "k": float(k)})
+        sups.append({"name": support_name, "node": node, "kind": "spring", "direction": "z", "k": float(k)})
     src = str(sc.path) if sc.path is not None else sc.name
     return _parse(raw, src, path=sc.path)
 
