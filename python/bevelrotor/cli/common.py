@@ -113,7 +113,8 @@ def _load(args):
         axial = None
     speed = getattr(args, "speed", None)
     speed = speed * math.pi / 30 if speed and math.isfinite(speed) and speed > 0 else None
-    if any(getattr(args, k, None) is not None for k in ("torque", "power")) or axial is not None:
+    given = any(getattr(args, k, None) is not None for k in ("torque", "power")) or axial is not None
+    if given or (sc.train.power is not None and getattr(args, "command", None) == "export" and speed is not None):
         from bevelrotor.export import operating_point  # export's operating point: --torque, --power, --axial-support
 
         sc = operating_point.apply(

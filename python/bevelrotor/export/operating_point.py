@@ -87,25 +87,41 @@ def apply(
         Its name in the scenario (the SSP export's default one says so,
         :data:`bevelrotor.export.thrust_bearing.DEFAULT_NAME`).
     """
+    what = "--power"
+    scenario_power = getattr(sc.train, "power", None)
+    if torque is None and power is None and scenario_power is not None and speed is not None:
+        power, what = scenario_power, "operating.power"  # converted at the export speed
     if torque is None and power is None and not axial_support:
         return sc
     from bevelrotor.scenario.parse import (
         _parse,  # the loader's own validation, keeping the file's path
     )
+    from bevelrotor.scenario.schema import MAGNITUDES
 
     raw = copy.deepcopy(sc.raw)
     if torque is not None and power is not None:
         raise BevelRotorError("--torque, --power: give one of them (the torque is P / Omega at the export speed)")
+    lo, hi = MAGNITUDES["torque"]
     if power is not None:
         if not math.isfinite(power):
-            raise BevelRotorError(f"--power {power}: must be a finite number [W]")
+            raise BevelRotorError(f"{what} {power}: must be a finite number [W]")
         if speed is None:
-            raise BevelRotorError("--power: needs --speed (the torque is P / Omega); give --torque with --scheduled")
+            raise BevelRotorError(f"{what}: needs --speed (the torque is P / Omega); give --torque with --scheduled")
         torque = float(power) / float(speed)
-    if torque is not None:
+        if torque and not lo <= abs(torque) <= hi:
+            raise BevelRotorError(
+                f"{what} {power:g}: at {float(speed) * 30 / math.pi:g} rpm a torque of {torque:g} N m, outside the "
+                f"plausible range [{lo:g}, {hi:g}] N m"
+            )
+    elif torque is not None:
         if not math.isfinite(torque):
             raise BevelRotorError(f"--torque {torque}: must be a finite number [N m]")
-        raw.setdefault("operating", {})["torque"] = float(torque)
+        if torque and not lo <= abs(torque) <= hi:
+            raise BevelRotorError(f"--torque {torque:g}: outside the plausible range [{lo:g}, {hi:g}] N m")
+    if torque is not None:
+        op = raw.setdefault("operating", {})
+        op.pop("power", None)  # --torque/--power (or the export speed) replace [operating] power
+        op["torque"] = float(torque)
     if axial_support:
         label, k = parse_axial_support(axial_support)
         node = _node_value(sc, label)

@@ -220,6 +220,10 @@ class Train:
     torque : float
         Steady torque [N m] on rotor 1 about its own +z (``[operating] torque``): its static tooth
         forces add to the bearing loads (:mod:`bevelrotor.system.statics`); 0 = the paper's loads.
+        None: not known yet (``[operating] power`` without a speed to convert it at).
+    power : float or None
+        ``[operating] power`` [W] when the torque was given as a power: torque = power / Omega_1
+        at the scenario's ``[analysis] speed_rpm`` (or at the export speed, which replaces it).
     """
 
     name: str
@@ -228,7 +232,8 @@ class Train:
     supports: list = field(default_factory=list)
     materials: dict = field(default_factory=dict)
     gravity: float = 9.81
-    torque: float = 0.0
+    torque: float | None = 0.0
+    power: float | None = None
     #: where the train was read from (error messages): the scenario file and the file or ``--set``
     #: each key path came from (see :mod:`bevelrotor.scenario`); empty for a train built in code
     source: str = field(default="", repr=False, compare=False)

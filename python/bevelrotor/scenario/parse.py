@@ -12,6 +12,7 @@ from bevelrotor.model import kinematics
 from bevelrotor.model.spec import Disk, Material, Mesh, Rotor, Segment, Train
 from bevelrotor.scenario.dump import dumps_toml
 from bevelrotor.scenario.nodes import _Nodes
+from bevelrotor.scenario.operating import _parse_operating
 from bevelrotor.scenario.schema import (
     BEARING_KINDS,
     DEFAULT_CRITICAL_COUNT,
@@ -486,11 +487,6 @@ def _parse_export(ctx, value) -> dict:
     return out
 
 
-def _parse_operating(ctx, value) -> dict:
-    t = _Table(ctx, value, ("operating",), "operating")
-    return {"torque": t.num("torque", 0.0)}
-
-
 def _parse(raw, source, origins=None, path=None, files=()) -> Scenario:
     ctx = _Ctx(source, origins)
     top = _Table(ctx, raw, (), "scenario")
@@ -542,7 +538,7 @@ def _parse(raw, source, origins=None, path=None, files=()) -> Scenario:
     excitations = _parse_excitations(ctx, top.raw("excitations", {}), nodes, rotors, fixed)
     analysis = _parse_analysis(ctx, top.raw("analysis", {}), nodes, supports)
     export = _parse_export(ctx, top.raw("export", {}))
-    operating = _parse_operating(ctx, top.raw("operating", {}))
+    operating = _parse_operating(ctx, top.raw("operating", {}), analysis["speed"])
 
     train = Train(
         name=name,
@@ -554,6 +550,7 @@ def _parse(raw, source, origins=None, path=None, files=()) -> Scenario:
         source=source,
         origins=dict(origins or {}),
         torque=operating["torque"],
+        power=operating["power"],
     )
     frames, explicit = kinematics.rotor_frames(train, nodes.rotor_of)
     for i, key, reason in kinematics.frame_problems(train, nodes.rotor_of, frames, explicit):

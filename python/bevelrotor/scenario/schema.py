@@ -145,7 +145,7 @@ _SCHEMA = {
     "unbalance": {"node": _V, "eccentricity": _V, "mass_eccentricity": _V, "phase_deg": _V},
     "torque": {"node": _V, "amplitude": _V, "order": _V, "phase_deg": _V},
     "export": {"inputs": _V, "outputs": _V, "max_frequency_hz": _V},
-    "operating": {"torque": _V},
+    "operating": {"torque": _V, "power": _V},
     "analysis": {"speed_rpm": _V, "speed_range_rpm": _V, "critical_count": _V, "outputs": _V},
 }
 
@@ -186,6 +186,7 @@ MAGNITUDES = {
     "max_frequency_hz": (1e-6, 1e9),
     "position": (1e-6, 1e4),
     "torque": (1e-6, 1e10),
+    "power": (1e-6, 1e13),
 }
 
 MAX_DOF = 24000  #: full DOF a scenario may ask for (6 per node); see :func:`dof_budget_text`

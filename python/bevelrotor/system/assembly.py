@@ -59,6 +59,12 @@ class RotorTrain:
     """
 
     def __init__(self, train: Train):
+        if train.torque is None:  # [operating] power with no speed to turn it into a torque
+            raise BevelRotorError(
+                f"{train.source + ': ' if train.source else ''}operating.power {train.power:g} W: the torque it "
+                "transmits is P / Omega_1, which needs a speed: give [analysis] speed_rpm (or export --speed), "
+                "or give operating.torque instead"
+            )
         self.train = train
         self.nodes: list[Node] = []
         self._node_index: dict = {}
