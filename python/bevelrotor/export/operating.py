@@ -110,7 +110,7 @@ def state_groups(model, lm: LinearModel) -> list[int]:
     its deflated form, :func:`bevelrotor.export.rigid.state_groups`)."""
     from bevelrotor.export import rigid
 
-    if rigid.rigid_count(lm):
+    if rigid.rigid_count(lm) or lm.meta.get("flexible_parts") is not None:
         return rigid.state_groups(lm)
     _ = model.T
     kind = [0 if model.dof_names[i][2] in ("x", "y", "z") else 1 for i in model.independent_dofs]

@@ -53,6 +53,10 @@ def truncate(lm: LinearModel, max_frequency_hz: float) -> LinearModel:
     Cs = lm.C * nom[None, :]
     if p and (np.any(As[:p, p:]) or np.any(As[p:, :p])):
         raise BevelRotorError(f"{lm.name}: meta {RIGID_KEY} = {p // 2}, but its rigid block is coupled in A")
+    if any(kind == "skew" for _, kind in lm.meta.get("flexible_parts") or ()):
+        from bevelrotor.export.reduce_parts import truncate_parts
+
+        return truncate_parts(lm, max_frequency_hz, wc, p, _reduced_model)
     T, Z, k = linalg.schur(As[p:, p:], output="real", sort=lambda re, im: np.hypot(re, im) <= wc)
     n = lm.nx - p
     kept = linalg.eigvals(T[:k, :k]) if k else np.zeros(0)
@@ -80,6 +84,12 @@ def truncate(lm: LinearModel, max_frequency_hz: float) -> LinearModel:
     Dr = lm.D - C2 @ linalg.solve(T22, B2)
     x0s = Z.T @ (lm.x0[p:] / nom[p:])
     z0 = x0s[:k] - X @ x0s[k:]
+    return _reduced_model(lm, max_frequency_hz, p, T11, B1, C1, Dr, z0)
+
+
+def _reduced_model(lm, max_frequency_hz, p, T11, B1, C1, Dr, z0):
+    """The reduced LinearModel: lm's rigid block (first p states) and the kept block T11."""
+    k = T11.shape[0]
     # the rigid block in the original (unscaled) states, the flexible part in the scaled basis
     Ar = np.zeros((p + k, p + k))
     Ar[:p, :p] = lm.A[:p, :p]
@@ -110,6 +120,7 @@ def truncate(lm: LinearModel, max_frequency_hz: float) -> LinearModel:
             "states_full": lm.nx,
             "states_reduced": int(p + k),
             "max_frequency_hz": float(max_frequency_hz),
+            "flexible_parts": None,
         },
         constants=lm.constants,
         source=lm.source,
@@ -135,7 +146,9 @@ def explicit_steps(A: np.ndarray) -> dict:
     the polynomial), so an undamped mode is inside it up to its imaginary-axis limit and a mode
     that grows faster than 1e-12 |lambda| leaves RK4 no step.
     """
-    lam = linalg.eigvals(A)
+    from bevelrotor.export.conservative import eigenvalues
+
+    lam = eigenvalues(A)  # block by block: an undamped (skew) block's are exactly imaginary
     lam = lam[lam != 0]
     if lam.size == 0:
         return {"euler": np.inf, "rk4": np.inf, "euler_mode_hz": None, "euler_mode_damping_ratio": None}

@@ -29,6 +29,11 @@ the rigid motion's kinetic energy, a^T a = 2 x kinetic energy / (velocity)^2), `
 rates, ``q1..q(n-k)`` and ``v1..v(n-k)`` the flexible coordinates (an orthonormal basis of the
 M-complement of the rigid motion; not physical DOFs: the outputs are). ``meta["rigid_states"]``
 = k; the first 2k states are the rigid block (positions, then velocities).
+
+A model whose reduced DOFs fall into parts no matrix couples, or that has an undamped part, is
+split part by part instead (:mod:`bevelrotor.export.conservative`): the rigid block as above, then
+each part's flexible states, an undamped part in energy coordinates ``s1..``, ``v1..`` (an exactly
+skew block); ``meta["flexible_parts"]`` lists them.
 """
 
 from __future__ import annotations
@@ -76,10 +81,13 @@ def deflate(lm: LinearModel, model, speed: float) -> LinearModel:
     sp = split_rigid(M, D, K)
     N, Q = sp.N, sp.Q
     k = N.shape[1]
+    Br = M @ lm.B[n:]  # T^T b: the generalised input directions (lm.B[n:] = M^-1 T^T b)
+    parted = _parted(lm, model, speed, red, Br, k)
+    if parted is not None:
+        return parted
     if k == 0:
         return lm
     nf = n - k
-    Br = M @ lm.B[n:]  # T^T b: the generalised input directions (lm.B[n:] = M^-1 T^T b)
     Mf = Q.T @ M @ Q
     Mf = 0.5 * (Mf + Mf.T)
     cho = linalg.cho_factor(Mf)
@@ -121,6 +129,65 @@ def deflate(lm: LinearModel, model, speed: float) -> LinearModel:
     )
 
 
+def _parted_parts(model, speed: float, red, Br: np.ndarray, k: int):
+    """(A, B, Tx, names, parts meta) of the part-by-part coordinates (None: one general part)."""
+    from bevelrotor.export.conservative import split_parts
+
+    split = split_parts(model, speed, red, Br, k)
+    if split is None:
+        return None
+    N, parts = split
+    n = N.shape[0]
+    nu = Br.shape[1]
+    A = np.zeros((2 * n, 2 * n))
+    B = np.zeros((2 * n, nu))
+    Tx = np.zeros((2 * n, 2 * n))  # old x = [q; v] = Tx x'
+    A[:k, k : 2 * k] = np.eye(k)
+    if k:
+        B[k : 2 * k] = linalg.solve(N.T @ red.M @ N, N.T @ Br, assume_a="pos")
+    Tx[:n, :k], Tx[n:, k : 2 * k] = N, N
+    names = [f"r{i + 1}" for i in range(k)] + [f"vr{i + 1}" for i in range(k)]
+    o, meta, iq = 2 * k, [], 0
+    for pt in parts:
+        m = pt.Wq.shape[1]
+        A[o : o + 2 * m, o : o + 2 * m] = pt.A
+        B[o : o + 2 * m] = pt.B
+        Tx[:n, o : o + m], Tx[n:, o + m : o + 2 * m] = pt.Wq, pt.Wv
+        pq = "s" if pt.kind == "skew" else "q"  # s: energy coordinates (conservative.py)
+        names += [f"{pq}{iq + i + 1}" for i in range(m)] + [f"v{iq + i + 1}" for i in range(m)]
+        meta.append([int(m), pt.kind])
+        o, iq = o + 2 * m, iq + m
+    return A, B, Tx, tuple(names), meta
+
+
+def _parted(lm: LinearModel, model, speed: float, red, Br: np.ndarray, k: int):
+    """The model in part-by-part coordinates (:mod:`bevelrotor.export.conservative`), or None."""
+    from bevelrotor.export.conservative import PARTS_KEY
+
+    got = _parted_parts(model, speed, red, Br, k)
+    if got is None:
+        return None
+    A, B, Tx, names, meta = got
+    x0_old = np.zeros(lm.nx) if lm.x0 is None else np.asarray(lm.x0, dtype=float)
+    x0 = np.linalg.solve(Tx, x0_old) if np.any(x0_old) else np.zeros(lm.nx)
+    return LinearModel(
+        lm.name,
+        A,
+        B,
+        lm.C @ Tx,
+        lm.D.copy(),
+        lm.inputs,
+        lm.outputs,
+        x0=x0,
+        state_names=names,
+        description=lm.description,
+        meta={**lm.meta, RIGID_KEY: int(k), PARTS_KEY: meta},
+        constants=lm.constants,
+        source=lm.source,
+        flanges=lm.flanges,
+    )
+
+
 def from_physical(lm: LinearModel, model, speed: float, X: np.ndarray) -> np.ndarray:
     """The model's state for the physical state X = [q_r; v_r] (real or complex, (2n,) or (2n, m)).
 
@@ -128,6 +195,14 @@ def from_physical(lm: LinearModel, model, speed: float, X: np.ndarray) -> np.nda
     :func:`deflate` (recomputed: :func:`~bevelrotor.analysis.modal.split_rigid` is deterministic).
     """
     k = rigid_count(lm)
+    if lm.meta.get("flexible_parts") is not None:
+        red = model.reduced(speed)
+        n = red.M.shape[0]
+        # Br only sets B, not Tx: any input matrix gives the same change of coordinates
+        got = _parted_parts(model, speed, red, np.zeros((n, 1)), k)
+        if got is None:
+            raise BevelRotorError(f"{lm.name}: exported in parts, one part now")
+        return np.linalg.solve(got[2], X)
     if k == 0:
         return X
     from bevelrotor.analysis.modal import split_rigid
@@ -146,11 +221,16 @@ def state_groups(lm: LinearModel) -> list[int]:
     """Kinds of the states of a deflated model for the nominals: rigid positions, rigid rates,
     flexible positions, flexible rates (0, 1, 2, 3)."""
     k = rigid_count(lm)
+    parts = lm.meta.get("flexible_parts")
+    if parts is not None:
+        return [0] * k + [1] * k + [g for m, _ in parts for g in [2] * m + [3] * m]
     nf = lm.nx // 2 - k
     return [0] * k + [1] * k + [2] * nf + [3] * nf
 
 
 def spurious_eigenvalues(A: np.ndarray, rel: float = 1e-9) -> np.ndarray:
     """Eigenvalues with 0 < Re < rel |lambda|: a mode that grows at round-off level [1/s]."""
-    lam = linalg.eigvals(A)
+    from bevelrotor.export.conservative import eigenvalues
+
+    lam = eigenvalues(A)  # block by block: exactly imaginary on the undamped (skew) blocks
     return lam[(lam.real > 0) & (lam.real < rel * np.abs(lam))]

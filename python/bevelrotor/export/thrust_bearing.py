@@ -99,7 +99,7 @@ def choose(model, speed: float, load_node=None) -> list[ThrustBearing] | None:
     load_rotor = None if load_node is None else names[model.rotor_of(load_node)]
     out = []
     for m in mechs:
-        rname = load_rotor if load_rotor in m["rotors"] else m["rotors"][-1]
+        rname: str = load_rotor if load_rotor is not None and load_rotor in m["rotors"] else m["rotors"][-1]
         rotor = model.train.rotors[names.index(rname)]
         pos = dict(zip(rotor.nodes, rotor.positions))
         ref = pos[load_node] if load_rotor == rname else pos[rotor.nodes[-1]]
