@@ -39,11 +39,9 @@ def _export(f):
     sc = load_scenario(f)
     model = RotorTrain(sc.train)
     w = sc.analysis["speed"] or 2800 * math.pi / 30
-    try:
-        return sc, model, w, from_scenario(sc, model, w)
-    except BevelRotorError as e:  # a periodic mesh has no exported model (one line, tested elsewhere)
-        assert "periodic" in str(e)
-        return sc, model, w, None
+    # a periodic mesh: the FMU's LTI part (the mean mesh) is what its eigenvalues describe
+    periodic = any(getattr(m, "periodic", None) is not None for m, _ in model.meshes)
+    return sc, model, w, from_scenario(sc, model, w, periodic=periodic)
 
 
 @pytest.fixture(scope="module", params=EXPORTABLE)
@@ -54,9 +52,8 @@ def exported(request):
 @pytest.mark.parametrize("fc", [None, 1000.0])
 def test_no_roundoff_growth_in_any_exported_model(exported, fc):
     sc, model, w, lm = exported
-    if lm is None:
-        pytest.skip(f"{sc.name}: no exported model (periodic mesh)")
-    m = reduce.truncate(lm, fc) if fc else lm
+    fastest = np.abs(eigenvalues(lm.A)).max() / (2 * np.pi)
+    m = reduce.truncate(lm, fc) if fc and fastest > fc else lm  # the Mathieu pair: all modes below 1 kHz
     lam = eigenvalues(m.A)
     assert spurious_eigenvalues(m.A).size == 0
     assert np.sum(lam == 0) == 2 * lm.meta["rigid_body_modes"]

@@ -88,9 +88,12 @@ def _state_vectors(lm, model, speed: float, w: np.ndarray):
     k = rigid_count(lm)
     b = np.zeros(2 * n)
     c = np.zeros(2 * n)
-    if k == 0:
+    if k == 0 or lm.meta.get("flexible_parts") is not None:
         b[n:] = linalg.solve(M, w, assume_a="pos")
         c[:n] = w
+    if lm.meta.get("flexible_parts") is not None:
+        return _parted_vectors(lm, model, speed, b, c, k)
+    if k == 0:
         return b, c
     sp = split_rigid(M, red.C + red.G, red.K)
     N, Q = sp.N, sp.Q
@@ -107,6 +110,26 @@ def _state_vectors(lm, model, speed: float, w: np.ndarray):
     b[ivb] = linalg.cho_solve(linalg.cho_factor(Mf), Q.T @ w)
     c[ib] = Q.T @ w
     return b, c
+
+
+def _parted_vectors(lm, model, speed: float, b: np.ndarray, c: np.ndarray, k: int):
+    """(b, c) of a model exported part by part (export.conservative: an undamped part in energy
+    coordinates): physical x = Tx x', so b' = Tx^-1 b and c'^T x' = c^T Tx x'."""
+    from bevelrotor.export.rigid import _parted_parts
+
+    red = model.reduced(speed)
+    n = red.M.shape[0]
+    got = _parted_parts(model, speed, red, np.zeros((n, 1)), k)
+    if got is None:
+        raise BevelRotorError(f"{lm.name}: exported in parts, one part now")
+    Tx = got[2]
+    bp, cp = np.linalg.solve(Tx, b), Tx.T @ c
+    if k:
+        # the mesh never deflects under a rigid-body mode: round-off there, zeroed as deflate does
+        if np.abs(cp[: 2 * k]).max() > 1e-8 * np.abs(c).max() * n:
+            raise BevelRotorError(f"{lm.name}: the periodic mesh deflects under a rigid-body mode (not exportable)")
+        cp[: 2 * k] = 0.0
+    return bp, cp
 
 
 def mesh_table(lm, model, speed: float, inputs, outputs, steps_per_period: int = STEPS_PER_PERIOD) -> MeshTable:
