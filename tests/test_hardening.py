@@ -94,7 +94,10 @@ def test_memory_error_is_not_called_degenerate(monkeypatch, capsys):
     [
         (["modes", "--speed", "1000"], ["modes", "reduced DOF", "6000", "BEVELROTOR_FORCE_SIZE=1"]),
         (["runup", "--from", "500", "--to", "3000", "--duration", "1"], ["runup", "reduced DOF", "400"]),
-        (["export", "--speed", "3000", "--fmu", "never.fmu"], ["export", "states", "800", "elements"]),
+        (
+            ["export", "--speed", "3000", "--fmu", "never.fmu"],
+            ["export", "states", "estimated", "elements", "FORCE_SIZE=1"],
+        ),
     ],
 )
 def test_oversized_models_refused_before_work(capsys, tmp_path, args, needles):

@@ -43,23 +43,10 @@ def _speed(v, what="--speed"):
 
 def export_model(args, sc, model, speed):
     """The model to export (full or reduced) and a summary of what it is (for the CLI)."""
-    from bevelrotor.export import reduce
-    from bevelrotor.export.statespace import from_scenario
+    from bevelrotor.export.build import exported_model
 
-    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None)
     fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
-    info = {"states_full": lm.nx}
-    if fc is not None:
-        full = lm
-        lm = reduce.truncate(full, fc)
-        info["max_frequency_hz"] = float(fc)
-        info["reduced_error"] = reduce.port_errors(full, lm)
-        if max(e["max_rel_error"] for e in info["reduced_error"].values()) >= 1e-2:
-            info["cutoff_for_1_percent_hz"] = reduce.suggest_cutoff(full)
-    lam = np.linalg.eigvals(lm.A)
-    info["fastest_eigenvalue_hz"] = float(np.abs(lam).max() / (2 * np.pi)) if lam.size else 0.0
-    info["explicit_step_s"] = reduce.explicit_steps(lm.A)
-    return lm, info
+    return exported_model(sc, model, speed, fc, inputs=args.input or None, outputs=args.output or None)
 
 
 def cmd_export(args):
@@ -131,6 +118,8 @@ def cmd_export(args):
             f"kept, static correction); worst port error at the source frequency {worst['max_rel_error']:.2g} "
             f"({worst['output']} from {worst['input']})"
         )
+        if info.get("reduction") == "sparse" and worst["max_rel_error"] >= 1e-2:
+            print("  a port above 1 % at the source frequency needs a higher --max-frequency (keeps its local mode)")
         if info.get("cutoff_for_1_percent_hz"):
             print(
                 f"  every port within 1 % at the source frequency needs --max-frequency "

@@ -128,8 +128,9 @@ def _flange_speeds(model, speed: float, lm: LinearModel) -> dict:
     }
 
 
-def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
-    """Add operating point, source, nominals and DefaultExperiment to a scenario's model."""
+def finish(sc, model, speed: float, lm: LinearModel, groups=None) -> LinearModel:
+    """Add operating point, source, nominals and DefaultExperiment to a scenario's model
+    (``groups``: the states' kinds for the nominals; default :func:`state_groups`)."""
     from bevelrotor.analysis.modal import rigid_body_modes
 
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user gave, without rad/s round-off
@@ -198,7 +199,7 @@ def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
             "(eq. 18; set source_amplitude = 0 when a connected model drives the port)"
         )
     lm.description = ". ".join(parts)
-    lm.nominals = state_nominals(lm, state_groups(model, lm))
+    lm.nominals = state_nominals(lm, state_groups(model, lm) if groups is None else groups)
     lm.default_experiment = default_experiment(lm)
     lm.validate()
     return lm

@@ -5,7 +5,9 @@ system: oscillatory modes up to ~4.6 kHz and overdamped oil-film roots up to ~70
 explicit solvers and explicit couplings unstable at practical steps. :func:`truncate` keeps the
 eigenvalues with |lambda| <= 2 pi f_c and replaces the rest by their static contribution:
 
-1. scale the states by their nominals (x = N xs), so the basis mixes O(1) numbers;
+1. scale the states by their nominals (x = N xs), so the basis mixes O(1) numbers, and balance
+   the flexible block (LAPACK's diagonal scaling by powers of 2, exact): without it an oil-film
+   model's |A| ~ 4e10 limits the kept subspace to eps |A| / |lambda_kept| ~ 3e-8;
 2. ordered real Schur form of N^-1 A N with the kept eigenvalues first, A_s = Z [[T11, T12],
    [0, T22]] Z^T, and the Sylvester equation T11 X - X T22 = -T12, which decouples the two
    invariant subspaces exactly (the spectral projection: the same result as modal truncation
@@ -47,7 +49,14 @@ def truncate(lm: LinearModel, max_frequency_hz: float) -> LinearModel:
     # a deflated model's rigid block (first 2 k states, exact integrators, decoupled from the rest
     # in A) is carried over unchanged: its zero eigenvalues stay exactly zero
     p = 2 * rigid_count(lm)
-    nom = lm.nominals
+    nom = np.array(lm.nominals, dtype=float)
+    if p < lm.nx:
+        # and balanced (exact powers of 2): an oil-film model's |A| (~4e10: stiff films, ~70 kHz
+        # overdamped roots) would otherwise perturb the kept eigenvalues (|lambda| ~ 3e3) by
+        # eps |A|, 1e-6 of the weak cross-couplings' responses (tests/test_export_large.py)
+        flex = (lm.A[p:, p:] * nom[None, p:]) / nom[p:, None]
+        _, (dscale, _) = linalg.matrix_balance(flex, permute=False, separate=True)
+        nom[p:] *= dscale
     As = (lm.A * nom[None, :]) / nom[:, None]
     Bs = lm.B / nom[:, None]
     Cs = lm.C * nom[None, :]
@@ -235,10 +244,14 @@ def port_errors(full: LinearModel, red: LinearModel, omega: float | None = None)
     def H(lm):
         return lm.C @ linalg.solve(1j * w * np.eye(lm.nx) - lm.A, lm.B) + lm.D
 
-    Hf, Hr = H(full), H(red)
+    return errors_from_responses(full.inputs, full.outputs, H(full), H(red), w)
+
+
+def errors_from_responses(inputs, outputs, Hf, Hr, w: float) -> dict:
+    """:func:`port_errors` from the full and reduced responses Hf, Hr (n_out, n_in) at ``w`` [rad/s]."""
     out = {}
-    units = np.array([p.unit for p in full.outputs])
-    for j, p in enumerate(full.inputs):
+    units = np.array([p.unit for p in outputs])
+    for j, p in enumerate(inputs):
         worst, name = 0.0, ""
         for u in set(units):
             sel = np.nonzero(units == u)[0]
@@ -247,7 +260,7 @@ def port_errors(full: LinearModel, red: LinearModel, omega: float | None = None)
                 if ref > 0 and abs(Hf[i, j]) >= 1e-6 * ref:
                     e = abs(Hr[i, j] - Hf[i, j]) / abs(Hf[i, j])
                     if e > worst:
-                        worst, name = float(e), full.outputs[i].name
+                        worst, name = float(e), outputs[i].name
         out[p.name] = {"input": p.name, "output": name, "max_rel_error": worst, "omega_rad_s": float(w)}
     return out
 

@@ -165,6 +165,20 @@ def speed_tag(rpm: float) -> str:
     return txt.replace(".", "p").replace("-", "m") + "rpm"
 
 
+def check_exportable(model) -> None:
+    """Refuse what the exported model cannot carry (a periodic mesh, issue 18), before any work."""
+    for i, (m, _) in enumerate(model.meshes):
+        if getattr(m, "periodic", None) is not None:  # issue 18: no periodic mesh in the FMU yet
+            from bevelrotor import BevelRotorError
+
+            raise BevelRotorError(
+                f"{model.locate(('meshes', i, 'periodic'))}: the exported model (FMU, SSP, "
+                "Modelica, state space) has no periodic mesh (not implemented): remove the "
+                "[meshes.periodic] table to export the mean mesh stiffness, or integrate the "
+                "periodic mesh with simulate --master newmark"
+            )
+
+
 def from_scenario(sc, model, speed: float, name: str | None = None, *, inputs=None, outputs=None) -> LinearModel:
     """The exported model with the scenario's ports (``[export]`` table or the defaults).
 
@@ -177,17 +191,8 @@ def from_scenario(sc, model, speed: float, name: str | None = None, *, inputs=No
     from bevelrotor.export import operating, ports, rigid
     from bevelrotor.export.limits import check_export_size
 
-    for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None:  # issue 18: no periodic mesh in the FMU yet
-            from bevelrotor import BevelRotorError
-
-            raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: the exported model (FMU, SSP, "
-                "Modelica, state space) has no periodic mesh (not implemented): remove the "
-                "[meshes.periodic] table to export the mean mesh stiffness, or integrate the "
-                "periodic mesh with simulate --master newmark"
-            )
-    check_export_size(model)
+    check_exportable(model)
+    check_export_size(model, speed=speed)
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user typed, without the rad/s round trip
     ins, outs = ports.resolve(sc, model, speed, inputs, outputs)
     from bevelrotor.export.operating_point import torque_tag
