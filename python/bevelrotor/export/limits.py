@@ -31,7 +31,7 @@ BASE_SECONDS = 16.0
 BYTES_PER_STATE2 = 220.0
 """Peak memory / states^2 [bytes] (158 MB at 608 states, 314 MB at 1040: ~27 copies of A)."""
 BASE_BYTES = 1e8
-SUGGESTED_STATES = 400
+SUGGESTED_STATES = 200
 """States the suggested --max-frequency keeps (about)."""
 SCHEDULED_MAX_STATES = 800
 """Largest state count of a speed-scheduled export (``--scheduled``: one matrix exponential per
