@@ -310,7 +310,7 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
-        lm = from_scenario(sc, model, speed)
+        lm = from_scenario(sc, model, speed, what="simulate")
         tq = sc.excitations["torque"]
         M0 = args.amplitude if args.amplitude is not None else tq["amplitude"]
         omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])

@@ -111,7 +111,7 @@ def crosscheck(
     speed = speed_rpm * RPM
     if speed <= 0:
         raise BevelRotorError(f"--speed {speed_rpm}: the cross-check needs a speed > 0 rpm")
-    lm = from_scenario(sc, model, speed)
+    lm = from_scenario(sc, model, speed, what="crosscheck")
     yc, omega, M0 = frequency_domain(sc, model, lm, speed)
     u_name = excitation_input(sc, lm)
     x0 = steady_state_x0(lm, u_name, M0, omega)

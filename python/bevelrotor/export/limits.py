@@ -33,9 +33,11 @@ BYTES_PER_STATE2 = 220.0
 BASE_BYTES = 1e8
 SUGGESTED_STATES = 200
 """States the suggested --max-frequency keeps (about)."""
-SCHEDULED_MAX_STATES = 800
-"""Largest state count of a speed-scheduled export (``--scheduled``: one matrix exponential per
-speed-grid node and step, not covered by :func:`dense_estimate`; 608 states were measured)."""
+FIXED_MAX_STATES = 800
+"""Largest state count of what runs the full model beyond building it, not covered by
+:func:`dense_estimate`: a speed-scheduled export (``--scheduled``, matrix exponentials per
+speed-grid node), ``crosscheck`` and ``simulate`` of a scenario (FMU runs of every master);
+608 states were measured."""
 SPARSE_MAX_DOF = 6000
 """Reduced DOF up to which the sparse reduction (--max-frequency) is run on default options."""
 
@@ -89,11 +91,11 @@ def check_export_size(model, what: str = "export", speed: float | None = None) -
     exceeds the budgets, unless ``BEVELROTOR_FORCE_SIZE=1``."""
     n = 2 * model.n_reduced
     t, b = dense_estimate(n)
-    if what == "export --scheduled":
-        if n > SCHEDULED_MAX_STATES and not forced():
+    if what != "export":
+        if n > FIXED_MAX_STATES and not forced():
             raise BevelRotorError(
-                f"{what}: the model has {model.n_reduced} reduced DOF ({n} states): a scheduled export tabulates "
-                f"dense state matrices per speed, at most {SCHEDULED_MAX_STATES} states: use fewer elements "
+                f"{what}: the model has {model.n_reduced} reduced DOF ({n} states): {what} runs the full dense "
+                f"state space, at most {FIXED_MAX_STATES} states: use fewer elements "
                 f"(rotors.N.segments.M.elements); {FORCE_ENV}=1 forces it"
             )
         return

@@ -50,8 +50,9 @@ from bevelrotor import BevelRotorError
 from bevelrotor.export.description import Flange, LinearModel, Port
 
 ARPACK_TOL = 1e-13
-MAX_KEPT_STATES = 2000
-"""Largest reduced state count the sparse path builds (its dense reduced model is O(k^3))."""
+MAX_KEPT_STATES = 800
+"""Largest reduced state count the sparse path computes (ARPACK's work grows like the square of
+the eigenvalues wanted: ~400 kept states of the 500-element model took ~1 min of CPU)."""
 
 
 def _real_basis(lam: np.ndarray, Z: np.ndarray, what: str, scale: float) -> np.ndarray:
@@ -75,6 +76,7 @@ def kept_subspace(model, M, D, K, N, wc: float, sigma: float, what: str):
     """Eigenvalues with |lambda| <= wc of the flexible pencil (M, D, K) and a real orthonormal basis
     (2n, k) of their invariant subspace in x = [q; v] (see the module docstring: coverage)."""
     from bevelrotor.analysis import banded
+    from bevelrotor.export.limits import FORCE_ENV, forced
 
     n = M.shape[0]
     fac = banded.factor(model, (K + sigma * D + sigma**2 * M).tocsr())
@@ -110,9 +112,10 @@ def kept_subspace(model, M, D, K, N, wc: float, sigma: float, what: str):
             break
         inside = int(np.sum(np.abs(lam - sigma) <= need))
         grow = max(int(np.ceil(1.6 * nev)), int(np.ceil(inside * need / max(rho, 1e-300))) + 16)
-        if grow > 2 * MAX_KEPT_STATES and nev >= 2 * MAX_KEPT_STATES:
+        if grow > 1.25 * MAX_KEPT_STATES and not forced():
             raise BevelRotorError(
-                f"--max-frequency {wc / 2 / np.pi:g}: more than {MAX_KEPT_STATES} states below the cut-off; lower it"
+                f"--max-frequency {wc / 2 / np.pi:g}: more than {MAX_KEPT_STATES} states below the cut-off "
+                f"(~10 minutes of eigen-solves); lower it ({FORCE_ENV}=1 forces it)"
             )
         nev = min(grow, nflex - 3, 2 * n - 3)
     keep = np.abs(lam) <= wc

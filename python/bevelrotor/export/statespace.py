@@ -179,20 +179,23 @@ def check_exportable(model) -> None:
             )
 
 
-def from_scenario(sc, model, speed: float, name: str | None = None, *, inputs=None, outputs=None) -> LinearModel:
+def from_scenario(
+    sc, model, speed: float, name: str | None = None, *, inputs=None, outputs=None, what: str = "export"
+) -> LinearModel:
     """The exported model with the scenario's ports (``[export]`` table or the defaults).
 
     Carries the operating point (name ``BevelRotor_<scenario>_<speed>rpm[_<torque>Nm]``, read-only
     ``speed_rpm`` and every rotor's speed), the rigid-body modes in its description, the
     built-in eq. (18) source on the torque excitation port (amplitude M0, frequency n Omega_i),
     per-state nominals and a DefaultExperiment (see :mod:`bevelrotor.export.operating`).
-    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's.
+    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's; ``what`` names
+    the command for the size check (:func:`bevelrotor.export.limits.check_export_size`).
     """
     from bevelrotor.export import operating, ports, rigid
     from bevelrotor.export.limits import check_export_size
 
     check_exportable(model)
-    check_export_size(model, speed=speed)
+    check_export_size(model, what, speed=speed)
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user typed, without the rad/s round trip
     ins, outs = ports.resolve(sc, model, speed, inputs, outputs)
     from bevelrotor.export.operating_point import torque_tag
