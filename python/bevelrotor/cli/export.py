@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import sys
@@ -16,10 +17,6 @@ from bevelrotor.report.tables import text_table
 from bevelrotor.util.outputs import check_output, check_output_dir, check_plot, write_output
 
 RPM = np.pi / 30.0
-
-
-def _refuse_overwrite(path: Path, force: bool, what: str):
-    check_output(path, what, force)
 
 
 MAX_STEPS = 10_000_000  # time steps of one simulate run (the time series is held in memory)
@@ -52,6 +49,10 @@ def export_model(args, sc, model, speed):
 def cmd_export(args):
     from bevelrotor.export.fmu import build_fmu
 
+    if getattr(args, "bearing_ports", False):
+        from bevelrotor.cli.export_ports import cmd_export_ports
+
+        return cmd_export_ports(args)
     if getattr(args, "scheduled", False):
         from bevelrotor.cli.export_scheduled import cmd_export_scheduled
 
@@ -87,7 +88,7 @@ def cmd_export(args):
     }
     if args.fmu:
         out = Path(args.fmu)
-        _refuse_overwrite(out, args.force, "--fmu")
+        check_output(out, "--fmu", args.force)
         kw = {"fmi_version": args.fmi_version} if args.fmi_version != 2 else {}
         try:
             done["fmu"] = str(build_fmu(lm, out, **kw))
@@ -152,7 +153,7 @@ def _write_ssp(lm, out: Path, force: bool, power_tolerance) -> str:
     the rotor's operating point on its last (:func:`bevelrotor.cosim.ssp_export.write_ssp`)."""
     from bevelrotor.cosim.ssp_export import write_ssp
 
-    _refuse_overwrite(out, force, "--ssp")
+    check_output(out, "--ssp", force)
     if len(lm.flanges) < 2:
         raise BevelRotorError("--ssp: needs two torque ports (drive and load), e.g. --input torque:4 --input torque:8")
     if power_tolerance is not None and not (power_tolerance >= 0):
@@ -198,6 +199,8 @@ def cmd_simulate(args):
         raise BevelRotorError(f"--alpha: only with --master newmark, not {args.master}")
     if args.alpha is not None and not (math.isfinite(args.alpha) and -1 / 3 <= args.alpha <= 0):
         raise BevelRotorError(f"--alpha {args.alpha:g}: the HHT parameter must lie in [-1/3, 0]")
+    if args.bearings == "nonlinear" and args.alpha:
+        raise BevelRotorError("--alpha: not with --bearings nonlinear (its stepper is Newmark's alpha = 0)")
     if args.bearings == "nonlinear" and args.master != "newmark":
         raise BevelRotorError(f"--bearings nonlinear: only with --master newmark, not {args.master}")
     if args.excitation == "unbalance" and args.bearings != "nonlinear":
@@ -214,13 +217,10 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
-        from bevelrotor.analysis import mesh_transient
+        from bevelrotor.analysis import mesh_runup, mesh_transient
 
-        if mesh_transient.has_periodic_mesh(model):
-            raise BevelRotorError(
-                "--bearings nonlinear: not with a periodic mesh (meshes.N.periodic) yet; "
-                "integrate one of the two nonlinearities at a time"
-            )
+        periodic = mesh_transient.has_periodic_mesh(model)  # the mesh and the journals in one Newton step
+        runner = functools.partial(mesh_runup.run, bearings="nonlinear") if periodic else None
         pr = Progress("simulate", int(round(args.duration / args.step)), quiet=args.quiet or args.json)
         with _located(args.scenario):
             t, outs, info = fixed_speed(
@@ -233,9 +233,10 @@ def cmd_simulate(args):
                 amplitude=args.amplitude,
                 from_rest=args.from_rest,
                 progress=pr,
+                runner=runner,
             )
         pr.close()
-        run = Run(t, outs, "newmark, nonlinear journal bearings")
+        run = Run(t, outs, "newmark, nonlinear journal bearings" + (", periodic mesh" if runner else ""))
         u_name, M0, omega = info["input"], info["amplitude"], info["omega"]
         x0 = None if args.from_rest else {}
     elif args.master in ("newmark", "exact", "auto"):
@@ -252,8 +253,6 @@ def cmd_simulate(args):
 
         with _located(args.scenario):
             if mesh_transient.has_periodic_mesh(model):  # k(t), e(t), backlash: its own integrator (issue 18)
-                if args.alpha:
-                    raise BevelRotorError("--alpha: a periodic mesh is integrated with Newmark's alpha = 0 only")
                 if args.master == "exact":
                     raise BevelRotorError(
                         "--master exact: a periodic mesh makes the model time-varying (no exact map); "
@@ -268,6 +267,7 @@ def cmd_simulate(args):
                     amplitude=args.amplitude,
                     from_rest=args.from_rest,
                     progress=pr,
+                    alpha=args.alpha or 0.0,
                 )
             else:
                 tr, envelope, info = torque_run(
@@ -480,7 +480,7 @@ def register(sub):
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(
-        "--step", type=float, metavar="S", help="--scheduled: Co-Simulation step of the tables [s] (default 1e-4)"
+        "--step", type=float, metavar="S", help="--scheduled: table step [s] (1e-4); --bearing-ports: SSP step (1e-6)"
     )
     sp.add_argument("--fmu", help="output .fmu path")
     sp.add_argument("--modelica", help="output folder: a self-contained Modelica package (library copied)")
@@ -527,7 +527,10 @@ def register(sub):
     sp.add_argument("--set", action="append", metavar="KEY=VALUE")
     sp.add_argument("--force", action="store_true", help="overwrite existing files")
     sp.add_argument("--json", action="store_true")
-    sp.set_defaults(func=cmd_export)
+    __import__("bevelrotor.cli.export_ports", fromlist=["x"]).add_arguments(sp)  # --bearing-ports (issue 17)
+    from bevelrotor.cli.export_bearing import add_arguments  # --bearing-fmu NODE (issue 17): dispatches there
+
+    add_arguments(sp, cmd_export)
 
     sp = sub.add_parser("simulate", help="time-domain run of the torque of eq. (18) through the FMU")
     sp.add_argument("source", help="scenario .toml or an exported .fmu")
