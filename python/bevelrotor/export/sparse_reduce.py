@@ -110,13 +110,15 @@ def kept_subspace(model, M, D, K, N, wc: float, sigma: float, what: str):
         rho = np.abs(lam - sigma).max() if lam.size else 0.0
         if rho > need * (1 + 1e-9):
             break
-        inside = int(np.sum(np.abs(lam - sigma) <= need))
-        grow = max(int(np.ceil(1.6 * nev)), int(np.ceil(inside * need / max(rho, 1e-300))) + 16)
-        if grow > 1.25 * MAX_KEPT_STATES and not forced():
+        # doubling (not a linear extrapolation of the count: modes crowd at low frequency, so
+        # that overshoots tenfold); the wanted count is bounded before ARPACK is asked for it
+        cap = int(1.25 * MAX_KEPT_STATES) + 40
+        if (np.sum(np.abs(lam) <= wc) > MAX_KEPT_STATES or nev >= cap) and not forced():
             raise BevelRotorError(
                 f"--max-frequency {wc / 2 / np.pi:g}: more than {MAX_KEPT_STATES} states below the cut-off "
                 f"(~10 minutes of eigen-solves); lower it ({FORCE_ENV}=1 forces it)"
             )
+        grow = 2 * nev if forced() else min(2 * nev, cap)
         nev = min(grow, nflex - 3, 2 * n - 3)
     keep = np.abs(lam) <= wc
     return lam[keep], _real_basis(lam[keep], Zv[:, keep], what, wc), float(rho)
