@@ -20,6 +20,7 @@ LAYERS = {
     "br_model": 3,
     "br_bearing": 3,
     "br_sched": 2,
+    "br_mesh": 2,
     "br_instance": 1,
     "br_linalg": 0,
 }

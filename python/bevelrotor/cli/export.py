@@ -40,10 +40,11 @@ def _speed(v, what="--speed"):
 
 def export_model(args, sc, model, speed):
     """The model to export (full or reduced) and a summary of what it is (for the CLI)."""
+    from bevelrotor.export import mesh_fmu
     from bevelrotor.export.build import exported_model
 
-    fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
-    return exported_model(sc, model, speed, fc, inputs=args.input or None, outputs=args.output or None)
+    fc, pk = mesh_fmu.export_options(sc, model, args)  # --max-frequency; a periodic mesh: the FMU only
+    return exported_model(sc, model, speed, fc, inputs=args.input or None, outputs=args.output or None, **pk)
 
 
 def cmd_export(args):
@@ -84,6 +85,7 @@ def cmd_export(args):
         else {"input": lm.source.input, "amplitude": lm.source.amplitude, "omega_rad_s": lm.source.omega},
         "default_experiment": None if lm.default_experiment is None else vars(lm.default_experiment),
         "rigid_body_modes": lm.meta.get("rigid_body_modes", 0),
+        "thrust_bearings": getattr(args, "thrust_bearings", []),
         **info,
     }
     if args.fmu:
@@ -472,11 +474,8 @@ def register(sub):
     sp = sub.add_parser("export", help="write the state space as an FMU (FMI 2.0 ME+CS) and Modelica")
     sp.add_argument("scenario")
     sp.add_argument("--speed", type=float, help="rpm of rotor 1 (the operating point; not with --scheduled)")
-    sp.add_argument(
-        "--scheduled",
-        action="store_true",
-        help="speed-scheduled run-up FMU: rotor-1 speed as an input over --from..--to rpm",
-    )
+    sp.add_argument("--scheduled", action="store_true", help="run-up FMU: rotor-1 speed an input over --from..--to rpm")
+    sp.add_argument("--mesh-steps", type=int, metavar="N", help="periodic mesh: CS sub-steps per mesh period (2048)")
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(
@@ -497,7 +496,7 @@ def register(sub):
         "--axial-support",
         metavar="NODE:K",
         help="add a thrust bearing: axial spring K [N/m] at NODE (= [[supports]] kind = 'spring', "
-        "direction = 'z'); an SSP refuses a rotor that slides axially without one",
+        "direction = 'z'); --ssp adds one by default to a rotor that slides axially (none: refuse it)",
     )
     sp.add_argument(
         "--power-tolerance",

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def exported_model(sc, model, speed: float, fc: float | None, *, inputs=None, outputs=None):
+def exported_model(sc, model, speed: float, fc: float | None, *, inputs=None, outputs=None, **pk):
     """(LinearModel, info) at rotor-1 speed ``speed`` [rad/s], reduced above ``fc`` [Hz] if given.
 
     ``info``: ``states_full``, and with a cut-off ``max_frequency_hz``, ``reduced_error`` (each
@@ -22,14 +22,14 @@ def exported_model(sc, model, speed: float, fc: float | None, *, inputs=None, ou
     from bevelrotor.export import reduce
     from bevelrotor.export.statespace import from_scenario
 
-    if fc is not None and model.is_sparse:  # reduce from the sparse matrices: no full dense A
+    if fc is not None and model.is_sparse and not pk.get("periodic"):  # from the sparse matrices: no dense A
         from bevelrotor.export.sparse_reduce import from_scenario_reduced
 
         lm, extra = from_scenario_reduced(sc, model, speed, fc, inputs=inputs, outputs=outputs)
         info = {"states_full": lm.meta["states_full"], "max_frequency_hz": float(fc), "reduction": "sparse"}
         info["reduced_error"] = extra["reduced_error"]
     else:
-        lm = from_scenario(sc, model, speed, inputs=inputs, outputs=outputs)
+        lm = from_scenario(sc, model, speed, inputs=inputs, outputs=outputs, **pk)
         info = {"states_full": lm.nx}
     if fc is not None and "reduction" not in info:
         full = lm

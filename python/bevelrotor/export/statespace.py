@@ -165,22 +165,31 @@ def speed_tag(rpm: float) -> str:
     return txt.replace(".", "p").replace("-", "m") + "rpm"
 
 
-def check_exportable(model) -> None:
-    """Refuse what the exported model cannot carry (a periodic mesh, issue 18), before any work."""
+def check_exportable(model, periodic: bool = False) -> None:
+    """Refuse a periodic mesh the exported model cannot carry (issue 18: only ``export --fmu``
+    carries one, ``periodic``), before any work."""
     for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None:  # issue 18: no periodic mesh in the FMU yet
+        if getattr(m, "periodic", None) is not None and not periodic:  # the FMU only (mesh_fmu)
             from bevelrotor import BevelRotorError
 
             raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: the exported model (FMU, SSP, "
-                "Modelica, state space) has no periodic mesh (not implemented): remove the "
-                "[meshes.periodic] table to export the mean mesh stiffness, or integrate the "
-                "periodic mesh with simulate --master newmark"
+                f"{model.locate(('meshes', i, 'periodic'))}: this state-space model has no periodic "
+                "mesh (not implemented; only export --fmu carries one): remove the [meshes.periodic] "
+                "table for the mean mesh stiffness, or integrate it with simulate --master newmark"
             )
 
 
 def from_scenario(
-    sc, model, speed: float, name: str | None = None, *, inputs=None, outputs=None, what: str = "export"
+    sc,
+    model,
+    speed: float,
+    name: str | None = None,
+    *,
+    inputs=None,
+    outputs=None,
+    periodic: bool = False,
+    mesh_steps=None,
+    what: str = "export",
 ) -> LinearModel:
     """The exported model with the scenario's ports (``[export]`` table or the defaults).
 
@@ -188,13 +197,16 @@ def from_scenario(
     ``speed_rpm`` and every rotor's speed), the rigid-body modes in its description, the
     built-in eq. (18) source on the torque excitation port (amplitude M0, frequency n Omega_i),
     per-state nominals and a DefaultExperiment (see :mod:`bevelrotor.export.operating`).
-    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's; ``what`` names
-    the command for the size check (:func:`bevelrotor.export.limits.check_export_size`).
+    ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's. ``periodic``:
+    carry a ``[meshes.periodic]`` mesh as :attr:`LinearModel.mesh` (the FMU only,
+    :mod:`bevelrotor.export.mesh_fmu`; ``mesh_steps`` its Co-Simulation sub-steps per mesh period);
+    else such a mesh is refused. ``what`` names the command for the size check
+    (:func:`bevelrotor.export.limits.check_export_size`).
     """
     from bevelrotor.export import operating, ports, rigid
     from bevelrotor.export.limits import check_export_size
 
-    check_exportable(model)
+    check_exportable(model, periodic)
     check_export_size(model, what, speed=speed)
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user typed, without the rad/s round trip
     ins, outs = ports.resolve(sc, model, speed, inputs, outputs)
@@ -214,7 +226,19 @@ def from_scenario(
     )
     # rigid-body modes as exact integrators (no round-off eigenvalues at +1e-4 1/s)
     lm = rigid.deflate(lm, model, speed)
-    return operating.finish(sc, model, speed, lm)
+    lm = operating.finish(sc, model, speed, lm)
+    if periodic and any(getattr(m, "periodic", None) is not None for m, _ in model.meshes):
+        from bevelrotor.export import mesh_fmu
+
+        kw = {} if mesh_steps is None else {"steps_per_period": mesh_steps}
+        lm.mesh = mesh_fmu.mesh_table(lm, model, speed, ins, final_outputs(model, ins, (), outs), **kw)
+        lm.constants = lm.constants + mesh_fmu.mesh_constants(lm.mesh)
+        lm.description += (
+            f". Periodic mesh {lm.mesh.mesh_index + 1}: k(tau), e(tau) at tau = {lm.mesh.omega_m:.6g} t "
+            f"(Co-Simulation: trapezoidal = Newmark average acceleration, sub-step <= {lm.mesh.max_step:.6g} s)"
+        )
+        lm.validate()
+    return lm
 
 
 def to_control(lm: LinearModel):
