@@ -110,7 +110,7 @@ def state_groups(model, lm: LinearModel) -> list[int]:
     its deflated form, :func:`bevelrotor.export.rigid.state_groups`)."""
     from bevelrotor.export import rigid
 
-    if rigid.rigid_count(lm):
+    if rigid.rigid_count(lm) or lm.meta.get("flexible_parts") is not None:
         return rigid.state_groups(lm)
     _ = model.T
     kind = [0 if model.dof_names[i][2] in ("x", "y", "z") else 1 for i in model.independent_dofs]
@@ -128,8 +128,9 @@ def _flange_speeds(model, speed: float, lm: LinearModel) -> dict:
     }
 
 
-def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
-    """Add operating point, source, nominals and DefaultExperiment to a scenario's model."""
+def finish(sc, model, speed: float, lm: LinearModel, groups=None) -> LinearModel:
+    """Add operating point, source, nominals and DefaultExperiment to a scenario's model
+    (``groups``: the states' kinds for the nominals; default :func:`state_groups`)."""
     from bevelrotor.analysis.modal import rigid_body_modes
 
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user gave, without rad/s round-off
@@ -185,6 +186,15 @@ def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
         else ", transmitting no torque "
         "(bearings loaded by gravity only; [operating] torque or --torque/--power sets it)"
     )
+    thrust = [
+        s
+        for s in model.train.supports
+        if s.kind == "spring" and s.params.get("direction") == "z" and s.name.startswith("thrust bearing (")
+    ]
+    for s in thrust:
+        parts.append(
+            f"{s.name}: axial spring k = {s.params['k']:g} N/m, c = {s.params.get('c') or 0.0:g} N s/m at node {s.node}"
+        )
     if rig["count"]:
         parts.append(
             f"{rig['count']} rigid-body mode(s): "
@@ -198,7 +208,7 @@ def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
             "(eq. 18; set source_amplitude = 0 when a connected model drives the port)"
         )
     lm.description = ". ".join(parts)
-    lm.nominals = state_nominals(lm, state_groups(model, lm))
+    lm.nominals = state_nominals(lm, state_groups(model, lm) if groups is None else groups)
     lm.default_experiment = default_experiment(lm)
     lm.validate()
     return lm

@@ -68,6 +68,7 @@ def apply(
     torque: float | None = None,
     power: float | None = None,
     axial_support: str | None = None,
+    support_name: str = THRUST_BEARING,
 ):
     """The scenario at the operating point given on the command line (a new, re-validated Scenario).
 
@@ -82,26 +83,45 @@ def apply(
         Transmitted power [W]: torque = power / speed.
     axial_support : str, optional
         ``NODE:K``: add a thrust bearing (axial spring K [N/m]) at NODE.
+    support_name : str
+        Its name in the scenario (the SSP export's default one says so,
+        :data:`bevelrotor.export.thrust_bearing.DEFAULT_NAME`).
     """
+    what = "--power"
+    scenario_power = getattr(sc.train, "power", None)
+    if torque is None and power is None and scenario_power is not None and speed is not None:
+        power, what = scenario_power, "operating.power"  # converted at the export speed
     if torque is None and power is None and not axial_support:
         return sc
     from bevelrotor.scenario.parse import (
         _parse,  # the loader's own validation, keeping the file's path
     )
+    from bevelrotor.scenario.schema import MAGNITUDES
 
     raw = copy.deepcopy(sc.raw)
     if torque is not None and power is not None:
         raise BevelRotorError("--torque, --power: give one of them (the torque is P / Omega at the export speed)")
+    lo, hi = MAGNITUDES["torque"]
     if power is not None:
         if not math.isfinite(power):
-            raise BevelRotorError(f"--power {power}: must be a finite number [W]")
+            raise BevelRotorError(f"{what} {power}: must be a finite number [W]")
         if speed is None:
-            raise BevelRotorError("--power: needs --speed (the torque is P / Omega); give --torque with --scheduled")
+            raise BevelRotorError(f"{what}: needs --speed (the torque is P / Omega); give --torque with --scheduled")
         torque = float(power) / float(speed)
-    if torque is not None:
+        if torque and not lo <= abs(torque) <= hi:
+            raise BevelRotorError(
+                f"{what} {power:g}: at {float(speed) * 30 / math.pi:g} rpm a torque of {torque:g} N m, outside the "
+                f"plausible range [{lo:g}, {hi:g}] N m"
+            )
+    elif torque is not None:
         if not math.isfinite(torque):
             raise BevelRotorError(f"--torque {torque}: must be a finite number [N m]")
-        raw.setdefault("operating", {})["torque"] = float(torque)
+        if torque and not lo <= abs(torque) <= hi:
+            raise BevelRotorError(f"--torque {torque:g}: outside the plausible range [{lo:g}, {hi:g}] N m")
+    if torque is not None:
+        op = raw.setdefault("operating", {})
+        op.pop("power", None)  # --torque/--power (or the export speed) replace [operating] power
+        op["torque"] = float(torque)
     if axial_support:
         label, k = parse_axial_support(axial_support)
         node = _node_value(sc, label)
@@ -117,7 +137,7 @@ def apply(
                     f"--axial-support {axial_support}: node {label} already has an axial "
                     f"support ({s.get('name') or s.get('kind')})"
                 )
-        sups.append({"name": THRUST_BEARING, "node": node, "kind": "spring", "direction": "z", "k": float(k)})
+        sups.append({"name": support_name, "node": node, "kind": "spring", "direction": "z", "k": float(k)})
     src = str(sc.path) if sc.path is not None else sc.name
     return _parse(raw, src, path=sc.path)
 

@@ -165,6 +165,20 @@ def speed_tag(rpm: float) -> str:
     return txt.replace(".", "p").replace("-", "m") + "rpm"
 
 
+def check_exportable(model, periodic: bool = False) -> None:
+    """Refuse a periodic mesh the exported model cannot carry (issue 18: only ``export --fmu``
+    carries one, ``periodic``), before any work."""
+    for i, (m, _) in enumerate(model.meshes):
+        if getattr(m, "periodic", None) is not None and not periodic:  # the FMU only (mesh_fmu)
+            from bevelrotor import BevelRotorError
+
+            raise BevelRotorError(
+                f"{model.locate(('meshes', i, 'periodic'))}: this state-space model has no periodic "
+                "mesh (not implemented; only export --fmu carries one): remove the [meshes.periodic] "
+                "table for the mean mesh stiffness, or integrate it with simulate --master newmark"
+            )
+
+
 def from_scenario(
     sc,
     model,
@@ -175,6 +189,7 @@ def from_scenario(
     outputs=None,
     periodic: bool = False,
     mesh_steps=None,
+    what: str = "export",
 ) -> LinearModel:
     """The exported model with the scenario's ports (``[export]`` table or the defaults).
 
@@ -185,21 +200,14 @@ def from_scenario(
     ``inputs``/``outputs`` are port texts (CLI flags) that replace the scenario's. ``periodic``:
     carry a ``[meshes.periodic]`` mesh as :attr:`LinearModel.mesh` (the FMU only,
     :mod:`bevelrotor.export.mesh_fmu`; ``mesh_steps`` its Co-Simulation sub-steps per mesh period);
-    else such a mesh is refused.
+    else such a mesh is refused. ``what`` names the command for the size check
+    (:func:`bevelrotor.export.limits.check_export_size`).
     """
     from bevelrotor.export import operating, ports, rigid
     from bevelrotor.export.limits import check_export_size
 
-    for i, (m, _) in enumerate(model.meshes):
-        if getattr(m, "periodic", None) is not None and not periodic:  # the FMU only (mesh_fmu)
-            from bevelrotor import BevelRotorError
-
-            raise BevelRotorError(
-                f"{model.locate(('meshes', i, 'periodic'))}: this state-space model has no periodic "
-                "mesh (not implemented; only export --fmu carries one): remove the [meshes.periodic] "
-                "table for the mean mesh stiffness, or integrate it with simulate --master newmark"
-            )
-    check_export_size(model)
+    check_exportable(model, periodic)
+    check_export_size(model, what, speed=speed)
     rpm = float(f"{speed * 30 / np.pi:.12g}")  # the rpm the user typed, without the rad/s round trip
     ins, outs = ports.resolve(sc, model, speed, inputs, outputs)
     from bevelrotor.export.operating_point import torque_tag
