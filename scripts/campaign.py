@@ -65,7 +65,11 @@ COMMANDS = [
     ("level1", MODELS, ["--points", "3"]),
     ("runup", MODELS, ["--from", "500", "--to", "1000", "--duration", "0.1"]),
     ("runup", ["paper_oilfilm.toml", "ross_two_shaft.toml"], ["--from", "0", "--to", "800", "--duration", "0.2"]),
-    ("runup", ["paper_oilfilm.toml"], ["--from", "500", "--to", "1000", "--duration", "0.1", "--bearings", "nonlinear"]),
+    (
+        "runup",
+        ["paper_oilfilm.toml"],
+        ["--from", "500", "--to", "1000", "--duration", "0.1", "--bearings", "nonlinear"],
+    ),
     ("simulate", MODELS, ["--speed", "1000", "--duration", "0.01", "--step", "1e-4", "--master", "newmark"]),
     ("simulate", MODELS, ["--speed", "1000", "--duration", "0.01", "--step", "1e-4", "--master", "exact"]),
     (
@@ -127,7 +131,13 @@ OPTIONS = {
     "--mesh": NUM,
     "--steps": NUM,
     "--workers": ["0", "-1", "1000", "x", "1"],
-    "--scheduler": ["tcp://127.0.0.1:9", "tcp://10.0.0.1:8786", "tcp://127.0.0.1:8786#@10.0.0.1:8786", "x", "inproc://"],
+    "--scheduler": [
+        "tcp://127.0.0.1:9",
+        "tcp://10.0.0.1:8786",
+        "tcp://127.0.0.1:8786#@10.0.0.1:8786",
+        "x",
+        "inproc://",
+    ],
     "--sweep-points": NUM,
     "--campbell-points": NUM,
     "--excitation": ["x", ""],
@@ -276,10 +286,11 @@ def make_cases(n, seed):
             sc = rng.choice(MODELS)
             mut, what = mutate(rng, raws[sc])
             gid = len(cases)
+            rpm = rng.choice([2800, 2800, 30])  # at 30 rpm the films are overdamped
             for cmd, extra in (
-                ("stability", ["--range", "2700:2800", "--samples", "3"]),
-                ("level1", ["--speed", "2800", "--points", "3"]),
-                ("modes", ["--speed", "2800"]),
+                ("stability", ["--range", f"{rpm - 10}:{rpm}", "--samples", "3"]),
+                ("level1", ["--speed", str(rpm), "--points", "3"]),
+                ("modes", ["--speed", str(rpm)]),
             ):
                 cases.append(dict(cmd=cmd, scenario=sc, args=extra, mutant=mut, what=what, group=gid))
             continue
@@ -380,6 +391,57 @@ def run_case(i, case, tmp_root, timeout):
     return res
 
 
+def _argv(case, tmp):
+    """The command line of ``case`` with its files written into scratch folder ``tmp``."""
+    sc = case["scenario"]
+    if case["mutant"] is not None:
+        for f in SCEN.glob("*.toml"):  # a mutant's `extends` names its neighbours
+            shutil.copy(f, tmp / f.name)
+        (tmp / "mutant.toml").write_text(dumps(case["mutant"]))
+        sc = str(tmp / "mutant.toml")
+    elif sc is not None:
+        sc = str(SCEN / sc)
+    cmd = case["cmd"]
+    argv = [cmd] + ([sc] if sc else []) + [a.replace("{tmp}", str(tmp)) for a in case["args"]]
+    return argv + (["--json"] if cmd not in NO_JSON else []) + (["--quiet"] if cmd not in NO_QUIET else [])
+
+
+def run_inprocess(case, tmp, timeout=60):
+    """One case in this process (the CI slice: no interpreter start-up per case); a hang is an
+    alarm after ``timeout`` s. Returns (class, detail, argv)."""
+    import contextlib
+    import io
+    import traceback
+
+    from bevelrotor.cli import main as cli_main
+
+    argv = _argv(case, Path(tmp))
+
+    def alarm(*_):
+        raise TimeoutError(f"hang: no exit within {timeout} s")
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.alarm(int(timeout))
+    out, err = io.StringIO(), io.StringIO()
+    rc = None
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                rc = cli_main(argv)
+            except SystemExit as e:
+                rc = e.code
+    except TimeoutError:
+        rc = None
+    except BaseException:  # noqa: BLE001 - a traceback is what the campaign looks for
+        err.write(traceback.format_exc())
+        rc = 1
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+    cls, detail = classify(case["cmd"], rc, out.getvalue(), err.getvalue())
+    return cls, detail, argv
+
+
 def classify(cmd, rc, out, err):
     if "Traceback" in err:
         last = [ln for ln in err.strip().splitlines() if ln.strip()][-1]
@@ -410,6 +472,11 @@ def classify(cmd, rc, out, err):
     bad = _walk_bad(doc)
     if bad:
         return "suspicious", "; ".join(sorted(set(bad))[:4])
+    if cmd == "level1":  # "undamped at Q = 0" must be a mode with no damping
+        for nd in doc.get("nodes", []):
+            z = (nd.get("first_forward_mode") or {}).get("damping_ratio")
+            if nd.get("undamped_at_zero_q") and isinstance(z, float) and abs(z) > 1e-6:
+                return "wrong-verdict", f"node {nd.get('node')}: undamped at Q = 0 with zeta {z:.3g}"
     return "ok", ""
 
 

@@ -34,6 +34,7 @@ def log_decrement_from_zeta(zeta) -> np.ndarray:
 
 NEUTRAL = 1e-9  # relative round-off band |Re lambda| / |lambda| of a simple eigenvalue
 ROUNDOFF = 100.0  # safety factor on eps omega_max^2 / |lambda| (perturbation and split Jordan pairs)
+OSCILLATING = 1e-6  # |Im lambda| / |lambda| above which a root oscillates (sets omega_max)
 
 
 def growth_tolerance(lam) -> np.ndarray:
@@ -48,5 +49,15 @@ def growth_tolerance(lam) -> np.ndarray:
     mag = np.abs(lam)
     if mag.size == 0:
         return mag
-    wmax = float(mag.max())
-    return np.maximum(NEUTRAL * mag, ROUNDOFF * np.finfo(float).eps * wmax**2 / np.maximum(mag, 1e-300))
+    eps = np.finfo(float).eps
+    # omega_max^2 stands for |M^-1 K|: take it from the oscillating roots only. A real root of an
+    # overdamped element (an oil film at rest: lambda ~ -c/m ~ -5e9 1/s at 1 rpm) measures
+    # |M^-1 C|, whose rounding moves the others by ~ eps |lambda_real| only; squaring it made the
+    # band swallow modes with log decrement 10 (level1 "undamped at Q = 0" at 1 rpm).
+    osc = np.abs(lam.imag) > OSCILLATING * mag
+    wmax = float(mag[osc].max()) if osc.any() else float(mag.max())
+    wdamp = float(mag[~osc].max()) if (~osc).any() else 0.0
+    return np.maximum(
+        np.maximum(NEUTRAL * mag, ROUNDOFF * eps * wdamp),
+        ROUNDOFF * eps * wmax**2 / np.maximum(mag, 1e-300),
+    )

@@ -11,12 +11,15 @@ gyroscopics, a 1e-3 N/m spring, a 1e20 N/m penalty) are 2x2 Jordan blocks at zer
 splits into lambda ~ +-sqrt(eps) omega_max. Neither is growth. A mode counts as growing only when
 its real part leaves the round-off band
 
-    tol_k = max(NEUTRAL |lambda_k|, ROUNDOFF eps omega_max^2 / |lambda_k|),
+    tol_k = max(NEUTRAL |lambda_k|, ROUNDOFF eps omega_max^2 / |lambda_k|, ROUNDOFF eps sigma_max),
 
-where omega_max = max |lambda| (the spectral radius of the first-order matrix, ~ sqrt of the
+where omega_max = max |lambda| over the oscillating roots (|Im| > 1e-6 |lambda|: ~ sqrt of the
 norm of M^-1 K): a first-order perturbation of lambda_k by a relative eps of the matrices moves
 it by ~ eps omega_max^2 / |lambda_k| (delta lambda = phi^T dK phi / (2 lambda phi^T M phi)), which
-is also the size of a split Jordan pair. Inside the band a mode is *neutral* ("neutrally
+is also the size of a split Jordan pair; sigma_max = max |lambda| over the real roots (an
+overdamped film, lambda ~ -c/m: the norm of M^-1 C, whose rounding moves a root by
+~ eps sigma_max). Squaring sigma_max instead (the spectral radius as omega_max) put the band at
+1 rpm on the films at 8e5 1/s, every mode "neutral" there. Inside the band a mode is *neutral* ("neutrally
 stable"); the search runs on the instability index g = max_k (Re(lambda_k) - tol_k) / |lambda_k|,
 continuous in speed: a sign change is bracketed on a grid and refined by Brent's method to
 ``xtol`` (default 0.01 rad/s, about 0.1 rpm, inside the 1 rpm requirement).
