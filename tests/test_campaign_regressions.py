@@ -124,3 +124,33 @@ def test_campaign_slice_has_no_traceback_hang_or_wrong_verdict(tmp_path):
         if cls not in ("ok", "error"):
             bad.append(f"[{cls}] {' '.join(argv)} {case['what']}: {detail}")
     assert not bad, "\n".join(bad)
+
+
+# ---------------------------------------------------------------------- missing excitation
+def _one_line(argv, *needles):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main([str(a) for a in argv])
+    lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
+    assert rc == 2 and len(lines) == 1 and "Traceback" not in err.getvalue(), err.getvalue()
+    for n in needles:
+        assert n in lines[0], lines[0]
+    assert out.getvalue() == ""
+
+
+@pytest.mark.parametrize(
+    "scenario, extra",
+    [
+        ("ross_two_shaft.toml", ["--master", "exact"]),
+        ("ross_two_shaft.toml", ["--master", "newmark"]),
+        ("ross_two_shaft.toml", ["--master", "fmpy"]),
+        ("paper_mesh.toml", ["--master", "newmark", "--set", "excitations={}"]),
+    ],
+    ids=["exact", "newmark", "fmpy", "periodic-mesh"],
+)
+def test_simulate_without_a_torque_excitation_is_one_line(scenario, extra):
+    """A torque run (eq. (18)) on a scenario without [excitations.torque] (before: KeyError
+    'torque' in transient.torque_run, mesh_transient.torque_run, cli/export.py)."""
+    sc = ROOT / "scenarios" / scenario
+    argv = ["simulate", sc, "--speed", "1000", "--duration", "0.01", "--step", "1e-4", *extra, "--json"]
+    _one_line(argv, f"{scenario}: excitations.torque", "not defined")

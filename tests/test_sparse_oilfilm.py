@@ -157,3 +157,22 @@ def test_runup_from_rest_sparse_equals_dense(monkeypatch):
     for k in a.outputs:
         assert np.abs(a.outputs[k]).max() > 0
         assert _rel(a.outputs[k], b.outputs[k]) <= TOL
+
+
+@pytest.mark.parametrize("rpm", [0.0, 2800.0])
+def test_level1_sparse_equals_dense(pair, rpm):
+    """API 617 level 1 on the films: the tracked first forward mode's log decrement and
+    frequency on a fixed Q grid, and Q0 (its zero crossing), sparse (lowest-k Arnoldi and the
+    follower) against the dense whole-spectrum path, to 1e-8; 0 rpm evaluated at 1 rpm."""
+    from bevelrotor.analysis.level1 import level1
+
+    tr, sp, _ = pair
+    a = level1(tr, 2, rpm * RPM, q_max=4e7, points=3)
+    with dense_path():
+        b = level1(tr, 2, rpm * RPM, q_max=4e7, points=3)
+    assert a.speed == b.speed > 0
+    assert _rel(a.log_decrement, b.log_decrement) <= TOL
+    assert _rel(a.frequency, b.frequency) <= TOL
+    assert (a.q0 is None) == (b.q0 is None)
+    if a.q0 is not None:
+        assert abs(a.q0 - b.q0) <= TOL * b.q0

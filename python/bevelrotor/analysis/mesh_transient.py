@@ -229,14 +229,14 @@ def torque_run(
     and the fraction of samples in contact loss.
     """
     from bevelrotor.analysis.mesh_periodic import single_periodic_mesh
-    from bevelrotor.analysis.transient import _port_id
+    from bevelrotor.analysis.transient import _port_id, torque_excitation
     from bevelrotor.export import ports
     from bevelrotor.export.statespace import final_outputs
 
     pm = single_periodic_mesh(model)
     spec = model.meshes[pm.index][0].periodic
     ins, outs = ports.resolve(sc, model, speed)
-    tq = sc.excitations["torque"]
+    tq = torque_excitation(sc)
     key = (tq["node"], "theta")
     if key not in ins:
         raise BevelRotorError(f"excitations.torque.node {tq['node']!r}: not an input port of the export")

@@ -184,6 +184,18 @@ def integrate(
     return TransientRun(keep * h, Y, rows.ports, q, v, alpha, "newmark")
 
 
+def torque_excitation(sc) -> dict:
+    """The scenario's ``[excitations.torque]`` (eq. (18)); a torque run without one is refused
+    before any work, naming the key (a scenario such as ross_two_shaft.toml has none)."""
+    tq = sc.excitations.get("torque")
+    if tq is None:
+        raise BevelRotorError(
+            f"{sc.train.source or sc.name}: excitations.torque: not defined in the scenario (a torque run "
+            "drives eq. (18): add [excitations.torque] node, amplitude, order)"
+        )
+    return tq
+
+
 def torque_run(
     sc,
     model,
@@ -217,7 +229,7 @@ def torque_run(
     from bevelrotor.export.statespace import final_outputs
 
     ins, outs = ports.resolve(sc, model, speed)
-    tq = sc.excitations["torque"]
+    tq = torque_excitation(sc)
     key = (tq["node"], "theta")
     if key not in ins:
         raise BevelRotorError(

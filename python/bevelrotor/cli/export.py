@@ -321,8 +321,10 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
+        from bevelrotor.analysis.transient import torque_excitation
+
+        tq = torque_excitation(sc)
         lm = from_scenario(sc, model, speed)
-        tq = sc.excitations["torque"]
         M0 = args.amplitude if args.amplitude is not None else tq["amplitude"]
         omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])
         u_name = lm.source.input if lm.source is not None else lm.inputs[0].name
