@@ -154,3 +154,34 @@ def test_simulate_without_a_torque_excitation_is_one_line(scenario, extra):
     sc = ROOT / "scenarios" / scenario
     argv = ["simulate", sc, "--speed", "1000", "--duration", "0.01", "--step", "1e-4", *extra, "--json"]
     _one_line(argv, f"{scenario}: excitations.torque", "not defined")
+
+
+# ---------------------------------------------------------------------- run-up from standstill
+def test_runup_from_standstill_on_a_free_train_starts_on_the_static_deflection():
+    """ross_two_shaft.toml (linear bearings, a free twist: -A singular at 0 rpm) from 0 rpm
+    (before: LinAlgError in runup.orbit_state, printed as "numerically degenerate"). The start
+    state solves -A x = a b (a = m e alpha, the accelerating unbalance's static load) with no
+    rigid-body part; the run's envelope stays within 10 % of the one from rest (they differ by
+    the free vibration the start from rest leaves: 5 % here, the run spans ~1.3 revolutions)."""
+    from bevelrotor.analysis import runup
+    from bevelrotor.scenario import load_scenario
+    from bevelrotor.system import RotorTrain
+
+    sc = load_scenario(ROOT / "scenarios" / "ross_two_shaft.toml")
+    m = RotorTrain(sc.train)
+    grid = runup.build_grid(m, 0.0, 800 * np.pi / 30, runup.TOLERANCE)
+    loads = [runup.unbalance_load(m, 2, 1e-4)]
+    alpha = 800 * np.pi / 30 / 0.2
+    x = runup.orbit_state(grid, m, loads, 0.0, alpha)
+    A = grid.state_matrix(0.0, alpha)
+    b, _ = runup.state_loads(grid, m, loads)
+    f = (complex(loads[0].amplitude(0.0, alpha)) * b[:, 0]).real
+    assert np.all(np.isfinite(x)) and np.linalg.norm(-A @ x - f) <= 1e-8 * np.linalg.norm(f)
+    runs = [
+        run_json(
+            "runup", ROOT / "scenarios" / "ross_two_shaft.toml", "--from", "0", "--to", "800", "--duration", "0.2", *r
+        )
+        for r in ([], ["--from-rest"])
+    ]
+    a, c = (np.array([n["lateral_mm"] for n in r["envelope"]["nodes"]]) for r in runs)
+    assert a.shape == c.shape and a.size and np.abs(a - c).max() <= 0.1 * np.abs(c).max()

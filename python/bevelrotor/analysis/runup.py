@@ -380,13 +380,28 @@ def simulate(
 
 def orbit_state(grid, model, loads, speed: float, accel: float = 0.0) -> np.ndarray:
     """Start state on the steady orbit at ``speed`` [rad/s], phi = 0: x0 = Re X,
-    (j nu Omega I - A) X = a b per load (the run then starts without a transient)."""
+    (j nu Omega I - A) X = a b per load (the run then starts without a transient). At 0 rpm
+    the matrix is -A, singular on a train with a rigid-body mode (a free twist): the static
+    load m e alpha of an accelerating unbalance then has the minimum-norm deflection (no
+    rigid-body part) when it does not drive that mode, and no orbit when it does."""
     A = grid.state_matrix(speed, accel)
     b, nu = state_loads(grid, model, loads)
     x = np.zeros(A.shape[0])
     for l, ld in enumerate(loads):
         a = complex(ld.amplitude(speed, accel))
-        x += np.linalg.solve(1j * nu[l] * speed * np.eye(A.shape[0]) - A, a * b[:, l]).real
+        if a == 0:
+            continue
+        S, f = 1j * nu[l] * speed * np.eye(A.shape[0]) - A, a * b[:, l]
+        try:
+            X = np.linalg.solve(S, f)
+        except np.linalg.LinAlgError:
+            X = np.linalg.lstsq(S, f, rcond=None)[0]
+        if not np.all(np.isfinite(X)) or np.linalg.norm(S @ X - f) > 1e-8 * np.linalg.norm(f):
+            raise BevelRotorError(
+                f"--from {speed * 30 / math.pi:g} rpm: the excitation drives a rigid-body mode at its "
+                "frequency, so there is no steady orbit to start on: use --from-rest"
+            )
+        x += X.real
     return x
 
 

@@ -32,6 +32,8 @@ run visits and cached per step size.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from scipy import linalg
 
@@ -101,7 +103,9 @@ class Propagators:
         augmented matrix [[A, b], [0, j w]] (Van Loan), exact at any w.
         """
         M = 1j * w * I - A
-        lu = linalg.lu_factor(M, check_finite=False)
+        with warnings.catch_warnings():  # exactly singular at w = 0 on a free train: rcond says so
+            warnings.simplefilter("ignore", linalg.LinAlgWarning)
+            lu = linalg.lu_factor(M, check_finite=False)
         anorm = float(np.abs(M).sum(axis=0).max())
         rcond = linalg.lapack.zgecon(lu[0].astype(complex), anorm)[0] if anorm > 0 else 0.0
         if rcond > 1e-6:
