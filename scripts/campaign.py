@@ -2,7 +2,7 @@
 command-line options, every subcommand run as a subprocess with a timeout, each outcome
 classified.
 
-    python scripts/campaign.py N SEED [--jobs 2] [--timeout 90] [--out results.jsonl] [--md]
+    python scripts/campaign.py N SEED [--jobs 2] [--timeout 90] [--out results.jsonl] [--package DIR]
 
 Classes (one per case, the first that applies):
 
@@ -45,6 +45,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PY = sys.executable
+PYTHONPATH = str(ROOT / "python")  # the package under test (--package: another checkout's)
 SCEN = ROOT / "scenarios"
 MODELS = ["paper.toml", "paper_oilfilm.toml", "ross_two_shaft.toml", "ross_two_shaft_helical.toml"]
 MESHED = ["paper_mesh.toml", "mathieu_mesh.toml"]
@@ -362,7 +363,7 @@ def run_case(i, case, tmp_root, timeout):
         argv.append("--json")
     if cmd not in NO_QUIET:
         argv.append("--quiet")
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MPLBACKEND="Agg", OMP_NUM_THREADS="1")
+    env = dict(os.environ, PYTHONPATH=PYTHONPATH, MPLBACKEND="Agg", OMP_NUM_THREADS="1")
     env.pop("CI", None)
     t0 = time.time()
     p = subprocess.Popen(
@@ -554,7 +555,11 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=90.0)
     ap.add_argument("--out", default="campaign.jsonl")
     ap.add_argument("--only", default=None, help="comma list of commands to keep")
+    ap.add_argument("--package", default=None, help="python/ folder of the checkout to test (default: this one)")
     a = ap.parse_args(argv)
+    if a.package:
+        global PYTHONPATH
+        PYTHONPATH = str(Path(a.package).resolve())
     cases = make_cases(a.n, a.seed)
     if a.only:
         keep = set(a.only.split(","))
