@@ -185,3 +185,25 @@ def test_runup_from_standstill_on_a_free_train_starts_on_the_static_deflection()
     ]
     a, c = (np.array([n["lateral_mm"] for n in r["envelope"]["nodes"]]) for r in runs)
     assert a.shape == c.shape and a.size and np.abs(a - c).max() <= 0.1 * np.abs(c).max()
+
+
+def test_simulate_nonlinear_films_at_1rpm_starts_on_its_orbit():
+    """The near-singular orbit solve at 1 rpm (a free twist at 0.1 rad/s) is backward stable and
+    accepted (the campaign caught a residual check that refused it); the run's outputs are
+    finite."""
+    d = run_json(
+        "simulate",
+        OIL,
+        "--speed",
+        "1",
+        "--duration",
+        "0.01",
+        "--step",
+        "1e-4",
+        "--master",
+        "newmark",
+        "--bearings",
+        "nonlinear",
+    )
+    camp = _campaign()
+    assert camp._walk_bad(d) == []

@@ -394,12 +394,14 @@ def orbit_state(grid, model, loads, speed: float, accel: float = 0.0) -> np.ndar
         S, f = 1j * nu[l] * speed * np.eye(A.shape[0]) - A, a * b[:, l]
         try:
             X = np.linalg.solve(S, f)
-        except np.linalg.LinAlgError:
+        except np.linalg.LinAlgError:  # exactly singular: consistent only without a rigid-mode load
             X = np.linalg.lstsq(S, f, rcond=None)[0]
-        if not np.all(np.isfinite(X)) or np.linalg.norm(S @ X - f) > 1e-8 * np.linalg.norm(f):
+            if np.linalg.norm(S @ X - f) > 1e-8 * np.linalg.norm(f):
+                X = X * np.nan
+        if not np.all(np.isfinite(X)):
             raise BevelRotorError(
-                f"--from {speed * 30 / math.pi:g} rpm: the excitation drives a rigid-body mode at its "
-                "frequency, so there is no steady orbit to start on: use --from-rest"
+                f"--from / --speed {speed * 30 / math.pi:g} rpm: the excitation drives a rigid-body mode at "
+                "its frequency, so there is no steady orbit to start on: use --from-rest"
             )
         x += X.real
     return x
