@@ -277,6 +277,22 @@ def mutate(rng, raw):
     return d, what
 
 
+def verdict_baseline():
+    """The verdict groups on every shipped model, unmutated, at 30 and 2800 rpm (24 cases): the
+    random draws rarely leave a mutant valid enough to reach a verdict."""
+    cases = []
+    for sc in MODELS:
+        for rpm in (30, 2800):
+            gid = f"{sc}@{rpm}"
+            for cmd, extra in (
+                ("stability", ["--range", f"{rpm - 10}:{rpm}", "--samples", "3"]),
+                ("level1", ["--speed", str(rpm), "--points", "3"]),
+                ("modes", ["--speed", str(rpm)]),
+            ):
+                cases.append(dict(cmd=cmd, scenario=sc, args=extra, mutant=None, what=[], group=gid))
+    return cases
+
+
 def make_cases(n, seed):
     """``n`` cases: dict(cmd, scenario, args, mutant, what, group)."""
     rng = random.Random(seed)
@@ -555,12 +571,13 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=90.0)
     ap.add_argument("--out", default="campaign.jsonl")
     ap.add_argument("--only", default=None, help="comma list of commands to keep")
+    ap.add_argument("--verdicts", action="store_true", help="add the 24 unmutated verdict-group cases")
     ap.add_argument("--package", default=None, help="python/ folder of the checkout to test (default: this one)")
     a = ap.parse_args(argv)
     if a.package:
         global PYTHONPATH
         PYTHONPATH = str(Path(a.package).resolve())
-    cases = make_cases(a.n, a.seed)
+    cases = make_cases(a.n, a.seed) + (verdict_baseline() if a.verdicts else [])
     if a.only:
         keep = set(a.only.split(","))
         cases = [c for c in cases if c["cmd"] in keep]
