@@ -164,15 +164,15 @@ def test_level1_sparse_equals_dense(pair, rpm):
     """API 617 level 1 on the films: the tracked first forward mode's log decrement and
     frequency on a fixed Q grid, and Q0 (its zero crossing), sparse (lowest-k Arnoldi and the
     follower) against the dense whole-spectrum path, to 1e-8; 0 rpm evaluated at 1 rpm, where
-    the dense band once called the mode (log dec 10) undamped. At 1180 DOF only 0 rpm and a
-    Q grid below any crossing (each dense step is a 2360-state eigen-solve: minutes on 2 cores)."""
+    the dense band once called the mode (log dec 10) undamped, on a Q grid below any crossing
+    (each dense step at 1180 DOF is a 2360-state eigen-solve); 2800 rpm through Q0 at 304 DOF."""
     from bevelrotor.analysis.level1 import level1
 
     tr, sp, _ = pair
     big = sp.n_reduced > 500
     if big and rpm:
         pytest.skip("1180 DOF: 0 rpm only (CI time); 2800 rpm is checked at 304 DOF")
-    q_max = 1e4 if big else 4e7
+    q_max = 4e7 if rpm else 1e4  # 2800 rpm: through the crossing (Q0); at rest a grid below it
     a = level1(tr, 2, rpm * RPM, q_max=q_max, points=3)
     with dense_path():
         b = level1(tr, 2, rpm * RPM, q_max=q_max, points=3)
