@@ -110,7 +110,7 @@ def state_groups(model, lm: LinearModel) -> list[int]:
     its deflated form, :func:`bevelrotor.export.rigid.state_groups`)."""
     from bevelrotor.export import rigid
 
-    if rigid.rigid_count(lm):
+    if rigid.rigid_count(lm) or lm.meta.get("flexible_parts") is not None:
         return rigid.state_groups(lm)
     _ = model.T
     kind = [0 if model.dof_names[i][2] in ("x", "y", "z") else 1 for i in model.independent_dofs]
@@ -185,6 +185,15 @@ def finish(sc, model, speed: float, lm: LinearModel) -> LinearModel:
         else ", transmitting no torque "
         "(bearings loaded by gravity only; [operating] torque or --torque/--power sets it)"
     )
+    thrust = [
+        s
+        for s in model.train.supports
+        if s.kind == "spring" and s.params.get("direction") == "z" and s.name.startswith("thrust bearing (")
+    ]
+    for s in thrust:
+        parts.append(
+            f"{s.name}: axial spring k = {s.params['k']:g} N/m, c = {s.params.get('c') or 0.0:g} N s/m at node {s.node}"
+        )
     if rig["count"]:
         parts.append(
             f"{rig['count']} rigid-body mode(s): "
