@@ -207,3 +207,10 @@ def test_simulate_nonlinear_films_at_1rpm_starts_on_its_orbit():
     )
     camp = _campaign()
     assert camp._walk_bad(d) == []
+
+
+@pytest.mark.parametrize("masters", ["", ",", "fmpy,"])
+def test_crosscheck_empty_master_list_is_refused(masters):
+    """An empty --masters (or an empty item) once meant "all four masters" silently: a ~100 s
+    run the campaign timed out as a hang. Now one line naming --masters, before any work."""
+    _one_line(["crosscheck", OIL, "--speed", "1000", "--masters", masters, "--json"], "--masters")

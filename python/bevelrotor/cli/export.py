@@ -427,9 +427,7 @@ def cmd_crosscheck(args):
     from bevelrotor.cosim.crosscheck import MASTERS, METHODS_ALL, crosscheck
     from bevelrotor.util.progress import Progress
 
-    masters = (
-        tuple(m.strip() for m in args.masters.split(",")) if args.masters else ("fmpy", "fmpy3", "libcosim", "rumoca")
-    )
+    masters = tuple(m.strip() for m in args.masters.split(",")) if args.masters is not None else tuple(MASTERS)
     bad = [m for m in masters if m not in MASTERS]
     if bad:
         raise BevelRotorError(f"--masters {bad[0]!r}: choose from {', '.join(MASTERS)}")
