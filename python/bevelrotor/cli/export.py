@@ -312,8 +312,10 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
+        from bevelrotor.analysis.transient import torque_excitation
+
+        tq = torque_excitation(sc)
         lm = from_scenario(sc, model, speed, what="simulate")
-        tq = sc.excitations["torque"]
         M0 = args.amplitude if args.amplitude is not None else tq["amplitude"]
         omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])
         u_name = lm.source.input if lm.source is not None else lm.inputs[0].name
@@ -415,9 +417,7 @@ def cmd_crosscheck(args):
     from bevelrotor.cosim.crosscheck import MASTERS, METHODS_ALL, crosscheck
     from bevelrotor.util.progress import Progress
 
-    masters = (
-        tuple(m.strip() for m in args.masters.split(",")) if args.masters else ("fmpy", "fmpy3", "libcosim", "rumoca")
-    )
+    masters = tuple(m.strip() for m in args.masters.split(",")) if args.masters is not None else tuple(MASTERS)
     bad = [m for m in masters if m not in MASTERS]
     if bad:
         raise BevelRotorError(f"--masters {bad[0]!r}: choose from {', '.join(MASTERS)}")
