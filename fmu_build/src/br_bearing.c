@@ -66,19 +66,6 @@ static double dabs(double v) { return v < 0.0 ? -v : v; }
 
 static BrBearing *bearing(const BrModel *m) { return (BrBearing *)m->sched; }
 
-static const char *mode_name(unsigned mode)
-{
-    switch (mode) {
-    case BR_M_INSTANTIATED: return "instantiated";
-    case BR_M_INIT: return "initializationMode";
-    case BR_M_EVENT: return "eventMode";
-    case BR_M_CONT: return "continuousTimeMode";
-    case BR_M_STEP: return "stepMode";
-    case BR_M_TERMINATED: return "terminated";
-    default: return "unknown";
-    }
-}
-
 /* ------------------------------------------------------------------------- */
 /* the film force (closed form, see journal_nonlinear.py)                     */
 
@@ -283,15 +270,7 @@ void br_model_destroy(BrModel *m)
     m->sched = NULL;
 }
 
-static int is_our_guid(const char *g)
-{
-    size_t i;
-    if (memcmp(g, MODEL_GUID, sizeof(MODEL_GUID)) != 0) return 0;
-    for (i = sizeof(MODEL_GUID); i < BR_GUID_CAP; ++i) {
-        if (g[i] != '\0') return 0;
-    }
-    return 1;
-}
+static int is_our_guid(const char *g) { return br_guid_is(g, MODEL_GUID, sizeof(MODEL_GUID)); }
 
 int br_model_is_ours(const BrModel *m)
 {
@@ -309,65 +288,12 @@ void br_model_reset(BrModel *m)
 }
 
 /* ------------------------------------------------------------------------- */
-/* arguments, logging, modes (the same rules and messages as br_model.c)      */
-
-static const char *const br_log_names[3] = {"logStatusError", "logStatusWarning", "logCalls"};
-
-int br_check_array(BrModel *m, const char *fn, const void *p, size_t n, const char *what)
-{
-    if (n > 0 && p == NULL) return br_fail(m, "%s: argument %s is NULL", fn, what);
-    return 0;
-}
+/* the states argument (logging, modes, time: br_instance.c, shared with br_model.c) */
 
 int br_check_nx(BrModel *m, const char *fn, size_t n, const char *what)
 {
     if (n != 0) return br_fail(m, "%s: %s = %u, the model has 0 (a bearing FMU has no states)", fn, what, (unsigned)n);
     return 0;
-}
-
-int br_set_debug_logging(BrModel *m, const char *fn, int loggingOn, const char *const categories[],
-                         size_t nCategories)
-{
-    size_t i, k;
-    unsigned mask = 0;
-    if (br_check_array(m, fn, categories, nCategories, "categories")) return 1;
-    for (i = 0; i < nCategories; ++i) {
-        int found = 0;
-        if (categories[i] == NULL) return br_fail(m, "%s: category %u is NULL", fn, (unsigned)i);
-        for (k = 0; k < 3; ++k) {
-            if (strcmp(categories[i], br_log_names[k]) == 0) {
-                mask |= 1u << k;
-                found = 1;
-            }
-        }
-        if (!found) return br_fail(m, "%s: unknown log category '%s'", fn, categories[i]);
-    }
-    m->loggingOn = loggingOn ? 1 : 0;
-    m->logMask = nCategories == 0 ? (unsigned)BR_LOG_ALL : mask;
-    return 0;
-}
-
-const char *br_log_category(const BrModel *m, int severity)
-{
-    if (severity >= BR_SEV_ERROR) return br_log_names[0];
-    if (severity == BR_SEV_WARNING) return br_log_names[1];
-    if (!m->loggingOn || !(m->logMask & BR_LOG_CALLS)) return NULL;
-    return br_log_names[2];
-}
-
-int br_check_mode(BrModel *m, const char *fn, unsigned allowed, const char *const modeNames[6])
-{
-    unsigned k = 0;
-    if (m->mode & allowed) return 0;
-    while (k < 6 && m->mode != (1u << k)) ++k;
-    return br_fail(m, "%s: not allowed in state %s", fn, k < 6 ? modeNames[k] : "unknown");
-}
-
-int br_check_interface(BrModel *m, const char *fn, int cs)
-{
-    if (m->cs == (cs ? 1 : 0)) return 0;
-    return br_fail(m, "%s: only available for %s, this instance is %s", fn,
-                   cs ? "Co-Simulation" : "Model Exchange", m->cs ? "Co-Simulation" : "Model Exchange");
 }
 
 /* ------------------------------------------------------------------------- */
@@ -435,7 +361,7 @@ static int check_set_float(BrModel *m, const char *fn, unsigned vr, double value
             return br_fail(m,
                            "%s: fixed parameter '%s' (vr %u) can only be set before "
                            "%sExitInitializationMode (state is %s)",
-                           fn, MODEL_VR_NAME[vr], vr, m->api, mode_name(m->mode));
+                           fn, MODEL_VR_NAME[vr], vr, m->api, br_mode_name(m->mode));
         break;
     default: return br_fail(m, "%s: variable '%s' (vr %u) is not settable", fn, MODEL_VR_NAME[vr], vr);
     }
@@ -499,24 +425,6 @@ int br_set_input_derivatives(BrModel *m, const char *fn, const unsigned *vr, siz
 
 /* ------------------------------------------------------------------------- */
 /* time, (no) states, steps                                                  */
-
-int br_setup_experiment(BrModel *m, const char *fn, double startTime, int stopTimeDefined,
-                        double stopTime)
-{
-    if (!is_finite(startTime)) return br_fail(m, "%s: startTime is not finite", fn);
-    if (stopTimeDefined && !(stopTime >= startTime))
-        return br_fail(m, "%s: stopTime %.17g < startTime %.17g", fn, stopTime, startTime);
-    m->startTime = startTime;
-    m->time = startTime;
-    return 0;
-}
-
-int br_set_time(BrModel *m, const char *fn, double time)
-{
-    if (!is_finite(time)) return br_fail(m, "%s: time is not finite", fn);
-    m->time = time;
-    return 0;
-}
 
 int br_set_states(BrModel *m, const char *fn, const double *x)
 {

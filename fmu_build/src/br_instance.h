@@ -10,7 +10,8 @@
  *     br_sched.c (br_sched.h)     speed-scheduled (run-up) core: A(omega), unbalance, CS tables;
  *     br_mesh.c (br_mesh.h)       or the periodic gear mesh of a fixed-speed model (same layer)
  *        |
- *     br_instance.c (this header) BrModel, modes, br_fail
+ *     br_instance.c (this header) BrModel, modes, br_fail; the model-independent checks
+ *        |                        (arguments, logging, modes, time) every core shares
  *        |
  *     br_linalg.c (br_linalg.h)   expm, solves, mat-vec, sin/cos
  *
@@ -110,5 +111,31 @@ typedef struct {
 /* Writes a one-line message into m->msg (the glue logs it) and returns 1: the error path of every
  * core function, shared by br_model.c and br_sched.c. */
 BR_INTERNAL int br_fail(BrModel *m, const char *fmt, ...) BR_PRINTF(2, 3);
+
+/* the name of a mode in messages ("initializationMode", ...; "unknown" if not one mode) */
+BR_INTERNAL const char *br_mode_name(unsigned mode);
+/* 1 if g (BR_GUID_CAP bytes) holds guid (size bytes incl. its NUL) zero padded, else 0 */
+BR_INTERNAL int br_guid_is(const char *g, const char *guid, size_t size);
+
+/* arguments, logging, modes and time: model independent, shared by the glue layers through
+ * br_model.h (every core takes them from here) */
+/* p may be NULL only if n == 0 ("argument <what> is NULL") */
+BR_INTERNAL int br_check_array(BrModel *m, const char *fn, const void *p, size_t n, const char *what);
+/* fmiXSetDebugLogging: validate the category names, then set m->loggingOn and m->logMask */
+BR_INTERNAL int br_set_debug_logging(BrModel *m, const char *fn, int loggingOn,
+                                     const char *const categories[], size_t nCategories);
+/* the category a message of this severity is logged under, or NULL if it is not logged
+ * (errors and warnings always are; BR_SEV_OK only with debug logging and logCalls on) */
+BR_INTERNAL const char *br_log_category(const BrModel *m, int severity);
+/* the instance's mode is one of `allowed` ("<fn>: not allowed in state <name>", the API's name of
+ * the mode from modeNames[log2(mode)], BR_M_INSTANTIATED .. BR_M_TERMINATED) */
+BR_INTERNAL int br_check_mode(BrModel *m, const char *fn, unsigned allowed,
+                              const char *const modeNames[6]);
+/* the instance is of the interface type `cs` (1: Co-Simulation, 0: Model Exchange) */
+BR_INTERNAL int br_check_interface(BrModel *m, const char *fn, int cs);
+/* start (and current) time from SetupExperiment / EnterInitializationMode */
+BR_INTERNAL int br_setup_experiment(BrModel *m, const char *fn, double startTime,
+                                    int stopTimeDefined, double stopTime);
+BR_INTERNAL int br_set_time(BrModel *m, const char *fn, double time);
 
 #endif /* BR_INSTANCE_H */

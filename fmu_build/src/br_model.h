@@ -20,7 +20,7 @@
 
 #include <stddef.h>
 
-#include "br_instance.h" /* BrModel, modes, br_fail */
+#include "br_instance.h" /* BrModel, modes, br_fail, the shared checks */
 
 /* life cycle; br_model_create returns 0, or 1 when out of memory (then call br_model_destroy) */
 BR_INTERNAL int br_model_create(BrModel *m, br_calloc_fn alloc, br_free_fn release, const char *api,
@@ -34,24 +34,11 @@ BR_INTERNAL int br_model_resources(BrModel *m, const char *fn, const char *locat
 /* 1 if m was created by this model's br_model_create (GUID and sizes match), else 0 */
 BR_INTERNAL int br_model_is_ours(const BrModel *m);
 
-/* arguments and logging, shared by the glue layers */
-/* p may be NULL only if n == 0 ("argument <what> is NULL") */
-BR_INTERNAL int br_check_array(BrModel *m, const char *fn, const void *p, size_t n, const char *what);
+/* arguments and logging, shared by the glue layers (br_check_array, br_set_debug_logging,
+ * br_log_category, br_check_mode, br_check_interface, br_setup_experiment, br_set_time: in
+ * br_instance.h, the same for every core) */
 /* n must be the number of states ("<what> = n, the model has NX") */
 BR_INTERNAL int br_check_nx(BrModel *m, const char *fn, size_t n, const char *what);
-/* fmiXSetDebugLogging: validate the category names, then set m->loggingOn and m->logMask */
-BR_INTERNAL int br_set_debug_logging(BrModel *m, const char *fn, int loggingOn,
-                                     const char *const categories[], size_t nCategories);
-/* the category a message of this severity is logged under, or NULL if it is not logged
- * (errors and warnings always are; BR_SEV_OK only with debug logging and logCalls on) */
-BR_INTERNAL const char *br_log_category(const BrModel *m, int severity);
-
-/* the instance's mode is one of `allowed` ("<fn>: not allowed in state <name>", the API's name of
- * the mode from modeNames[log2(mode)], BR_M_INSTANTIATED .. BR_M_TERMINATED) */
-BR_INTERNAL int br_check_mode(BrModel *m, const char *fn, unsigned allowed,
-                              const char *const modeNames[6]);
-/* the instance is of the interface type `cs` (1: Co-Simulation, 0: Model Exchange) */
-BR_INTERNAL int br_check_interface(BrModel *m, const char *fn, int cs);
 
 /* value references */
 BR_INTERNAL int br_check_vr(BrModel *m, const char *fn, unsigned vr);
@@ -72,10 +59,6 @@ BR_INTERNAL int br_set_input_derivatives(BrModel *m, const char *fn, const unsig
                                          const int *order, const double *value);
 
 /* time and continuous states */
-/* start (and current) time from SetupExperiment / EnterInitializationMode */
-BR_INTERNAL int br_setup_experiment(BrModel *m, const char *fn, double startTime,
-                                    int stopTimeDefined, double stopTime);
-BR_INTERNAL int br_set_time(BrModel *m, const char *fn, double time);
 /* x holds NX values (checked by the caller with br_check_nx) */
 BR_INTERNAL int br_set_states(BrModel *m, const char *fn, const double *x);
 BR_INTERNAL void br_get_states(const BrModel *m, double *x);
