@@ -13,7 +13,7 @@
  *     br_instance.c (this header) BrModel, modes, br_fail; the model-independent checks
  *        |                        (arguments, logging, modes, time) every core shares
  *        |
- *     br_linalg.c (br_linalg.h)   expm, solves, mat-vec, sin/cos
+ *     br_linalg.c (br_linalg.h)   expm, solves, mat-vec, sin/cos, the mesh Fourier series
  *
  * The scheduled core never calls the LTI core: both work on the BrModel defined here and
  * report failures through br_fail.  Nothing here depends on model_data.h, so the layout of

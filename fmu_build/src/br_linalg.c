@@ -361,6 +361,36 @@ void br_sincos(double x, double *s, double *c)
     }
 }
 
+/* tau - 2 pi n in [-pi, pi] (Cody-Waite: n HI is exact for n < 2^29 mesh periods), so that
+ * m tau stays where br_sincos is accurate to 1 ulp however long the run */
+#define BR_2PI_HI 6.283185482025146484375
+#define BR_2PI_LO (-1.748455600074497e-07)
+static double reduce_angle(double tau)
+{
+    double n = tau * 0.15915494309189533577;
+    if (!(n > -1e15 && n < 1e15)) return tau; /* non-finite or beyond any run: br_sincos's NaN */
+    n = n >= 0.0 ? (double)(long long)(n + 0.5) : -(double)(long long)(0.5 - n);
+    return (tau - n * BR_2PI_HI) - n * BR_2PI_LO;
+}
+
+void br_mesh_fourier(double tau, unsigned nh, const double *K, const double *E, double *dk, double *e)
+{
+    const double tr = reduce_angle(tau);
+    double sk = 0.0, se = 0.0;
+    unsigned k;
+    for (k = 1; k <= nh; ++k) {
+        const double kr = K[2 * k], ki = K[2 * k + 1];
+        const double er = E[2 * k], ei = E[2 * k + 1];
+        double s, c;
+        if (kr == 0.0 && ki == 0.0 && er == 0.0 && ei == 0.0) continue;
+        br_sincos(tr * (double)k, &s, &c);
+        sk += c * kr - s * ki;
+        se += c * er - s * ei;
+    }
+    *dk = 2.0 * sk;
+    *e = E[0] + 2.0 * se;
+}
+
 /* X = a*A + b*B + c*C (+ d on the diagonal); any of A, B, C may be NULL */
 static void br_lincomb(size_t N, br_xreal *X, double a, const br_xreal *A, double b,
                        const br_xreal *B, double c, const br_xreal *C, double d)

@@ -77,6 +77,16 @@ BR_INTERNAL int br_solve_n(size_t N, double *P, size_t nrhs, double *Q, double r
  */
 BR_INTERNAL void br_sincos(double x, double *s, double *c);
 
+/*
+ * The real periodic pair of a mesh's Fourier series at the angle tau [rad] (PeriodicMesh._eval:
+ * c0 + 2 Re sum c_m e^{i m tau}): *dk = 2 Re sum_{m=1..nh} k_m e^{i m tau} (k(tau) - k0) and
+ * *e = e_0 + 2 Re sum_{m=1..nh} e_m e^{i m tau}; K and E hold (re, im) of m = 0..nh.  tau is
+ * first reduced by 2 pi n (Cody-Waite) so that m tau stays where br_sincos is accurate however
+ * long the run; harmonics with k_m = e_m = 0 are skipped.  Shared by br_mesh.c and br_sched.c.
+ */
+BR_INTERNAL void br_mesh_fourier(double tau, unsigned nh, const double *K, const double *E, double *dk,
+                                 double *e);
+
 /* 1 if all n values are finite, else 0. */
 BR_INTERNAL int br_all_finite(size_t n, const double *v);
 

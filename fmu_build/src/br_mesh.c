@@ -67,35 +67,10 @@ void br_mesh_destroy(BrModel *m)
     m->mesh = NULL;
 }
 
-/* tau - 2 pi n in [-pi, pi] (Cody-Waite: n HI is exact for n < 2^29 mesh periods), so that
- * m tau stays where br_sincos is accurate to 1 ulp however long the run */
-#define BR_2PI_HI 6.283185482025146484375
-#define BR_2PI_LO (-1.748455600074497e-07)
-static double reduce_angle(double tau)
-{
-    double n = tau * 0.15915494309189533577;
-    if (!(n > -1e15 && n < 1e15)) return tau; /* non-finite or beyond any run: br_sincos's NaN */
-    n = n >= 0.0 ? (double)(long long)(n + 0.5) : -(double)(long long)(0.5 - n);
-    return (tau - n * BR_2PI_HI) - n * BR_2PI_LO;
-}
-
-/* k(tau) - k0 and e(tau) from the series (as PeriodicMesh._eval: c0 + 2 Re sum c_m e^{i m tau}) */
+/* k(tau) - k0 and e(tau) from the series at tau = omega t (br_mesh_fourier) */
 static void series(double t, double *dk, double *e)
 {
-    const double tau = reduce_angle(MODEL_MESH_OMEGA * t);
-    double sk = 0.0, se = 0.0;
-    unsigned k;
-    for (k = 1; k <= (unsigned)MODEL_MESH_NH; ++k) {
-        const double kr = MODEL_MESH_K[2 * k], ki = MODEL_MESH_K[2 * k + 1];
-        const double er = MODEL_MESH_E[2 * k], ei = MODEL_MESH_E[2 * k + 1];
-        double s, c;
-        if (kr == 0.0 && ki == 0.0 && er == 0.0 && ei == 0.0) continue;
-        br_sincos(tau * (double)k, &s, &c);
-        sk += c * kr - s * ki;
-        se += c * er - s * ei;
-    }
-    *dk = 2.0 * sk;
-    *e = MODEL_MESH_E[0] + 2.0 * se;
+    br_mesh_fourier(MODEL_MESH_OMEGA * t, (unsigned)MODEL_MESH_NH, MODEL_MESH_K, MODEL_MESH_E, dk, e);
 }
 
 double br_mesh_dk(double t)

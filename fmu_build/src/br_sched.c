@@ -345,34 +345,11 @@ static void gamma_of(const BrSched *s, size_t l, double w, double a, double phi,
 /* periodic mesh (bevelrotor.export.sched_mesh): u = -(k(tau) - k0) w.q + k(tau) e(tau) along
  * M^-1 w, tau = MODEL_SCHED_MESH_ORDER phi                                                      */
 
-/* tau - 2 pi n in [-pi, pi] (Cody-Waite, as br_mesh.c) so that m tau stays where br_sincos is exact */
-#define BR_2PI_HI 6.283185482025146484375
-#define BR_2PI_LO (-1.748455600074497e-07)
-static double reduce_angle(double tau)
-{
-    double n = tau * 0.15915494309189533577;
-    if (!(n > -1e15 && n < 1e15)) return tau;
-    n = n >= 0.0 ? (double)(long long)(n + 0.5) : -(double)(long long)(0.5 - n);
-    return (tau - n * BR_2PI_HI) - n * BR_2PI_LO;
-}
-
-/* k(tau) - k0 and e(tau) at the rotor-1 angle phi (PeriodicMesh._eval: c0 + 2 Re sum c_m e^{i m tau}) */
+/* k(tau) - k0 and e(tau) at the rotor-1 angle phi (br_mesh_fourier) */
 static void mesh_series(double phi, double *dk, double *e)
 {
-    const double tau = reduce_angle(MODEL_SCHED_MESH_ORDER * phi);
-    double sk = 0.0, se = 0.0;
-    unsigned k;
-    for (k = 1; k <= (unsigned)MODEL_SCHED_MESH_NH; ++k) {
-        const double kr = MODEL_SCHED_MESH_K[2 * k], ki = MODEL_SCHED_MESH_K[2 * k + 1];
-        const double er = MODEL_SCHED_MESH_E[2 * k], ei = MODEL_SCHED_MESH_E[2 * k + 1];
-        double sn, c;
-        if (kr == 0.0 && ki == 0.0 && er == 0.0 && ei == 0.0) continue;
-        br_sincos(tau * (double)k, &sn, &c);
-        sk += c * kr - sn * ki;
-        se += c * er - sn * ei;
-    }
-    *dk = 2.0 * sk;
-    *e = MODEL_SCHED_MESH_E[0] + 2.0 * se;
+    br_mesh_fourier(MODEL_SCHED_MESH_ORDER * phi, (unsigned)MODEL_SCHED_MESH_NH, MODEL_SCHED_MESH_K,
+                    MODEL_SCHED_MESH_E, dk, e);
 }
 
 static double wdot(const double *q)

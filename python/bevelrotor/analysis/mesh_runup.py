@@ -150,14 +150,7 @@ def run(
         raise BevelRotorError(f"--bearings {bearings!r}: choose linear or nonlinear")
     pm = single_periodic_mesh(model)
     spec = model.meshes[pm.index][0].periodic
-    T = profile.duration if duration is None else float(duration)
-    if not (step > 0 and math.isfinite(step)):
-        raise BevelRotorError(f"--step {step:g}: must be a positive time step [s]")
-    N = int(round(T / step))
-    if N < 1:
-        raise BevelRotorError(f"--duration {T:g}: must be at least one step of {step:g} s")
-    t = profile.start + step * np.arange(N + 1)
-    sp = profile.speed(t)
+    N, t, sp = nb.time_grid(profile, step, duration)
     lo, hi = float(sp.min()), float(sp.max())
     spp = 2 * math.pi / (abs(pm.order) * max(hi, 1e-300) * step)
     if spp < MIN_STEPS_PER_MESH_PERIOD and not is_mean_mesh(pm, model.meshes[pm.index][0]):
@@ -180,11 +173,7 @@ def run(
     tau = pm.order * phi
     backlash = spec.get("backlash", 0.0)
     mesh = MeshElement(model, pm, tau, profile.start, step, backlash, spec.get("backlash_smoothing", 0.0))
-    Tt = model.T.T
-    Qr = [Tt @ ld.Qhat for ld in loads]
-    am = profile.accel(t)
-    amp = np.array([ld.amplitude(sp, am) * np.exp(1j * ld.nu * phi) for ld in loads]) if loads else np.zeros((0, N + 1))
-    Fext = (amp.T @ np.array(Qr)).real if loads else np.zeros((N + 1, n))
+    am, Fext = nb.external_load(model, loads, profile, t, sp, phi, n)
     rows, keys = ru.output_rows(model, lin.grid, nodes)
     if isinstance(x0, str) and x0 == "orbit":
         s0 = max(float(sp[0]), float(lin.grid.speeds[0]))
@@ -213,21 +202,7 @@ def run(
             J[k] = jb.last
 
     elements = [jb, mesh] if jb is not None else [mesh]
-    q, v, a, u = nm.march(
-        lin.M,
-        lin,
-        elements,
-        lambda k: Fext[k],
-        lambda tt: float(profile.speed(tt)),
-        step,
-        N,
-        q0=xs[:n],
-        v0=xs[n:],
-        refreeze=refreeze,
-        record=record,
-        t0=profile.start,
-        progress=progress,
-    )
+    q, v, a, u = nb.march_profile(lin, elements, Fext, profile, step, N, xs, refreeze, record, progress)
     env = ru.envelope(Y, keys, nodes, sp, phi * (loads[0].nu if loads else 1.0), t)
     hb = backlash / 2
     loss = np.abs(dte - mesh.et) < hb if hb > 0 else np.zeros(N + 1, bool)

@@ -235,6 +235,54 @@ class Linear:
         return K, C + speed * self.G1
 
 
+def time_grid(profile, step, duration=None):
+    """Steps of a run over ``profile``: ``(N, t, speed)``, N steps of ``step`` [s] over ``duration``
+    [s] (default: the profile's), ``t`` (N + 1,) [s] and the rotor-1 speed there [rad/s].  Bad
+    ``--step`` / ``--duration`` raise :class:`BevelRotorError` naming the option."""
+    T = profile.duration if duration is None else float(duration)
+    if not (step > 0 and math.isfinite(step)):
+        raise BevelRotorError(f"--step {step:g}: must be a positive time step [s]")
+    N = int(round(T / step))
+    if N < 1:
+        raise BevelRotorError(f"--duration {T:g}: must be at least one step of {step:g} s")
+    t = profile.start + step * np.arange(N + 1)
+    return N, t, profile.speed(t)
+
+
+def external_load(model, loads, profile, t, sp, phi, n):
+    """``(accel, F)``: the rotor-1 acceleration [rad/s^2] at ``t`` and the reduced external load
+    F (len(t), n) of ``loads`` (amplitude(speed, accel) e^{i nu phi} along their Qhat, real part)."""
+    Tt = model.T.T
+    Qr = [Tt @ ld.Qhat for ld in loads]
+    am = profile.accel(t)
+    amp = (
+        np.array([ld.amplitude(sp, am) * np.exp(1j * ld.nu * phi) for ld in loads]) if loads else np.zeros((0, len(t)))
+    )
+    Fext = (amp.T @ np.array(Qr)).real if loads else np.zeros((len(t), n))
+    return am, Fext
+
+
+def march_profile(lin, elements, Fext, profile, step, N, xs, refreeze, record, progress):
+    """:func:`nonlinear_newmark.march` of ``lin`` (a :class:`Linear`) with ``elements`` from the
+    state ``xs`` = [q; q'] over N steps along ``profile``'s speed, under the load rows ``Fext``."""
+    n = lin.M.shape[0]
+    return nm.march(
+        lin.M,
+        lin,
+        elements,
+        lambda k: Fext[k],
+        lambda tt: float(profile.speed(tt)),
+        step,
+        N,
+        q0=xs[:n],
+        v0=xs[n:],
+        refreeze=refreeze,
+        record=record,
+        t0=profile.start,
+        progress=progress,
+    )
+
+
 def run(
     model, profile, loads, nodes, *, step, duration=None, x0=None, refreeze=nm.REFREEZE, progress=None, keep_every=1
 ):
@@ -264,26 +312,15 @@ def run(
                 f"{model.locate(('meshes', i, 'periodic'))}: this stepper has no periodic mesh: use "
                 "analysis.mesh_runup.run(..., bearings='nonlinear') (runup and simulate do)"
             )
-    T = profile.duration if duration is None else float(duration)
-    if not (step > 0 and math.isfinite(step)):
-        raise BevelRotorError(f"--step {step:g}: must be a positive time step [s]")
-    N = int(round(T / step))
-    if N < 1:
-        raise BevelRotorError(f"--duration {T:g}: must be at least one step of {step:g} s")
-    t = profile.start + step * np.arange(N + 1)
-    sp = profile.speed(t)
+    N, t, sp = time_grid(profile, step, duration)
     lo, hi = float(sp.min()), float(sp.max())
     if lo <= 0:
         raise BevelRotorError("--bearings nonlinear: the speed must stay > 0 (no hydrodynamic film at rest)")
     jb = JournalBearings(model)
     lin = Linear(model, jb, lo, hi if hi > lo else None, accel=profile.accel)
     n = lin.M.shape[0]
-    Tt = model.T.T
-    Qr = [Tt @ ld.Qhat for ld in loads]
-    am = profile.accel(t)
     ph = profile.angle(t)
-    amp = np.array([ld.amplitude(sp, am) * np.exp(1j * ld.nu * ph) for ld in loads]) if loads else np.zeros((0, N + 1))
-    Fext = (amp.T @ np.array(Qr)).real if loads else np.zeros((N + 1, n))
+    am, Fext = external_load(model, loads, profile, t, sp, ph, n)
     rows, keys = ru.output_rows(model, lin.grid, nodes)
     if isinstance(x0, str) and x0 == "orbit":
         xs = ru.orbit_state(lin.grid, model, loads, float(sp[0]), float(am[0]))
@@ -301,21 +338,7 @@ def run(
         Y[k] = rows @ xbuf
         J[k] = jb.last  # the last Newton iterate: within the Newton tolerance of the step's state
 
-    q, v, a, u = nm.march(
-        lin.M,
-        lin,
-        [jb],
-        lambda k: Fext[k],
-        lambda tt: float(profile.speed(tt)),
-        step,
-        N,
-        q0=xs[:n],
-        v0=xs[n:],
-        refreeze=refreeze,
-        record=record,
-        t0=profile.start,
-        progress=progress,
-    )
+    q, v, a, u = march_profile(lin, [jb], Fext, profile, step, N, xs, refreeze, record, progress)
     ecc = np.hypot(J[..., 0], J[..., 1]) / np.array(jb.c)
     env = ru.envelope(Y, keys, nodes, sp, ph * (loads[0].nu if loads else 1.0), t)
     ke = max(int(keep_every), 1)
