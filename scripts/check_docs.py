@@ -239,7 +239,10 @@ def main(argv=None) -> int:
     def log(rec):
         extra = f"  {rec.get('error', '')}" if rec.get("error") else ""
         ov = f"  OVERRIDE {rec['override']}" if rec.get("override") else ""
-        print(f"{rec['status']:<28} {rec.get('seconds', '-'):>6} {rec['doc']}:{rec['line']}  {rec['command']}{ov}{extra}", flush=True)
+        print(
+            f"{rec['status']:<28} {rec.get('seconds', '-'):>6} {rec['doc']}:{rec['line']}  {rec['command']}{ov}{extra}",
+            flush=True,
+        )
 
     results = []
     for doc in a.only or DOC_FILES:
