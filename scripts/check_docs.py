@@ -21,6 +21,7 @@ names it does not define is reported as a fragment, not as a failure.
 Nothing is skipped silently: every command gets one status line:
 
 - ``ok`` / ``FAIL rc=N`` (with the first error line) / ``TIMEOUT``;
+- ``LONG`` commands (documented as taking minutes: ``paper --out``) get a longer timeout;
 - ``external`` commands need a resource outside the machine (a Dask scheduler at an address,
   a TLS cluster): only parsed;
 - ``OVERRIDE`` (see ``OVERRIDES``): a long-duration command is run with documented substitutions
@@ -56,7 +57,14 @@ FIXTURES = {
 
 # Long-duration commands shortened for the check: (substring of the joined command, {option: value}).
 # Only option VALUES are replaced; the report marks every such command OVERRIDE.
-OVERRIDES: list[tuple[str, dict[str, str]]] = []
+OVERRIDES: list[tuple[str, dict[str, str]]] = [
+    # 1e5 Newmark-Newton steps: > 300 s at load 6-8 on 2 cores; 2 s of the same ramp rate's run
+    ("--from 500 --to 6000 --duration 10 --bearings nonlinear", {"--to": "1600", "--duration": "2"}),
+]
+
+# Commands documented as taking minutes (docs/report.md: "about 1.5-3 minutes on 2 cores" unloaded):
+# (substring of the command, timeout [s]) replaces --timeout for them; reported as "long".
+LONG = [("paper --out", 1500.0)]
 
 # Commands that need something outside this machine: only parsed.
 EXTERNAL = ["--scheduler tcp://", "--scheduler tls://"]
@@ -204,8 +212,12 @@ def run_doc(doc: str, timeout: float, python: str, env: dict, log) -> list[dict]
             if moved:
                 rec["moved_aside"] = moved
             argv = ["nice", "-n", "10", python, "-m", "bevelrotor.cli", *run_argv]
+            for key, t_long in LONG:
+                if key in item.text:
+                    rec["long_timeout"] = t_long
         try:
-            p = subprocess.run(argv, cwd=scratch, env=env, capture_output=True, text=True, timeout=timeout)
+            t_max = rec.get("long_timeout", timeout)
+            p = subprocess.run(argv, cwd=scratch, env=env, capture_output=True, text=True, timeout=t_max)
             rec["rc"] = p.returncode
             rec["seconds"] = round(time.monotonic() - t0, 1)
             if p.returncode == 0:
@@ -217,7 +229,7 @@ def run_doc(doc: str, timeout: float, python: str, env: dict, log) -> list[dict]
                 rec["status"] = f"FAIL rc={p.returncode}"
                 rec["error"] = _first_error(p.stderr, p.stdout)
         except subprocess.TimeoutExpired:
-            rec["status"] = f"TIMEOUT {timeout:g}s"
+            rec["status"] = f"TIMEOUT {t_max:g}s"
             rec["seconds"] = round(time.monotonic() - t0, 1)
         results.append(rec)
         log(rec)
