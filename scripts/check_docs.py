@@ -165,8 +165,10 @@ def _first_error(stderr: str, stdout: str) -> str:
     return (stdout.strip().splitlines() or [""])[-1][:300]
 
 
-def run_doc(doc: str, timeout: float, python: str, env: dict, log) -> list[dict]:
+def run_doc(doc: str, timeout: float, python: str, env: dict, log, match: str | None = None) -> list[dict]:
     cmds, pys = extract(doc)
+    if match:  # a re-check of some commands (they still run in document order)
+        cmds, pys = [c for c in cmds if match in c.text], [b for b in pys if match in b.code]
     if not cmds and not pys:
         return []
     scratch = Path(tempfile.mkdtemp(prefix="check_docs_"))
@@ -242,6 +244,7 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=300.0, help="per command [s]")
     ap.add_argument("--only", action="append", help="document(s) to check (default: all)")
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--match", help="only the commands (and Python blocks) containing this text")
     ap.add_argument("--python", default=sys.executable)
     a = ap.parse_args(argv)
     env = dict(os.environ)
@@ -258,7 +261,7 @@ def main(argv=None) -> int:
 
     results = []
     for doc in a.only or DOC_FILES:
-        results += run_doc(doc, a.timeout, a.python, env, log)
+        results += run_doc(doc, a.timeout, a.python, env, log, a.match)
     if a.json:
         Path(a.json).write_text(json.dumps(results, indent=1))
     bad = [r for r in results if r["status"].startswith(("FAIL", "TIMEOUT"))]
