@@ -40,23 +40,11 @@ def _speed(v, what="--speed"):
 
 def export_model(args, sc, model, speed):
     """The model to export (full or reduced) and a summary of what it is (for the CLI)."""
-    from bevelrotor.export import reduce
-    from bevelrotor.export.statespace import from_scenario
+    from bevelrotor.export import mesh_fmu
+    from bevelrotor.export.build import exported_model
 
-    lm = from_scenario(sc, model, speed, inputs=args.input or None, outputs=args.output or None)
-    fc = args.max_frequency if args.max_frequency is not None else (sc.export or {}).get("max_frequency")
-    info = {"states_full": lm.nx}
-    if fc is not None:
-        full = lm
-        lm = reduce.truncate(full, fc)
-        info["max_frequency_hz"] = float(fc)
-        info["reduced_error"] = reduce.port_errors(full, lm)
-        if max(e["max_rel_error"] for e in info["reduced_error"].values()) >= 1e-2:
-            info["cutoff_for_1_percent_hz"] = reduce.suggest_cutoff(full)
-    lam = np.linalg.eigvals(lm.A)
-    info["fastest_eigenvalue_hz"] = float(np.abs(lam).max() / (2 * np.pi)) if lam.size else 0.0
-    info["explicit_step_s"] = reduce.explicit_steps(lm.A)
-    return lm, info
+    fc, pk = mesh_fmu.export_options(sc, model, args)  # --max-frequency; a periodic mesh: the FMU only
+    return exported_model(sc, model, speed, fc, inputs=args.input or None, outputs=args.output or None, **pk)
 
 
 def cmd_export(args):
@@ -97,6 +85,7 @@ def cmd_export(args):
         else {"input": lm.source.input, "amplitude": lm.source.amplitude, "omega_rad_s": lm.source.omega},
         "default_experiment": None if lm.default_experiment is None else vars(lm.default_experiment),
         "rigid_body_modes": lm.meta.get("rigid_body_modes", 0),
+        "thrust_bearings": getattr(args, "thrust_bearings", []),
         **info,
     }
     if args.fmu:
@@ -132,6 +121,8 @@ def cmd_export(args):
             f"kept, static correction); worst port error at the source frequency {worst['max_rel_error']:.2g} "
             f"({worst['output']} from {worst['input']})"
         )
+        if info.get("reduction") == "sparse" and worst["max_rel_error"] >= 1e-2:
+            print("  a port above 1 % at the source frequency needs a higher --max-frequency (keeps its local mode)")
         if info.get("cutoff_for_1_percent_hz"):
             print(
                 f"  every port within 1 % at the source frequency needs --max-frequency "
@@ -321,7 +312,7 @@ def cmd_simulate(args):
 
         args.scenario = str(src)
         sc, model = _scenario_model(args)
-        lm = from_scenario(sc, model, speed)
+        lm = from_scenario(sc, model, speed, what="simulate")
         tq = sc.excitations["torque"]
         M0 = args.amplitude if args.amplitude is not None else tq["amplitude"]
         omega = tq["order"] * float(model.rotor_speeds(speed)[model.rotor_of(tq["node"])])
@@ -483,11 +474,8 @@ def register(sub):
     sp = sub.add_parser("export", help="write the state space as an FMU (FMI 2.0 ME+CS) and Modelica")
     sp.add_argument("scenario")
     sp.add_argument("--speed", type=float, help="rpm of rotor 1 (the operating point; not with --scheduled)")
-    sp.add_argument(
-        "--scheduled",
-        action="store_true",
-        help="speed-scheduled run-up FMU: rotor-1 speed as an input over --from..--to rpm",
-    )
+    sp.add_argument("--scheduled", action="store_true", help="run-up FMU: rotor-1 speed an input over --from..--to rpm")
+    sp.add_argument("--mesh-steps", type=int, metavar="N", help="periodic mesh: CS sub-steps per mesh period (2048)")
     sp.add_argument("--from", dest="from_", type=float, metavar="RPM", help="--scheduled: lowest speed [rpm]")
     sp.add_argument("--to", type=float, metavar="RPM", help="--scheduled: highest speed [rpm]")
     sp.add_argument(
@@ -508,7 +496,7 @@ def register(sub):
         "--axial-support",
         metavar="NODE:K",
         help="add a thrust bearing: axial spring K [N/m] at NODE (= [[supports]] kind = 'spring', "
-        "direction = 'z'); an SSP refuses a rotor that slides axially without one",
+        "direction = 'z'); --ssp adds one by default to a rotor that slides axially (none: refuse it)",
     )
     sp.add_argument(
         "--power-tolerance",
