@@ -157,3 +157,29 @@ def test_runup_from_rest_sparse_equals_dense(monkeypatch):
     for k in a.outputs:
         assert np.abs(a.outputs[k]).max() > 0
         assert _rel(a.outputs[k], b.outputs[k]) <= TOL
+
+
+@pytest.mark.parametrize("rpm", [0.0, 2800.0])
+def test_level1_sparse_equals_dense(pair, rpm):
+    """API 617 level 1 on the films: the tracked first forward mode's log decrement and
+    frequency on a fixed Q grid, and Q0 (its zero crossing), sparse (lowest-k Arnoldi and the
+    follower) against the dense whole-spectrum path, to 1e-8; 0 rpm evaluated at 1 rpm, where
+    the dense band once called the mode (log dec 10) undamped, on a Q grid below any crossing
+    (each dense step at 1180 DOF is a 2360-state eigen-solve); 2800 rpm through Q0 at 304 DOF."""
+    from bevelrotor.analysis.level1 import level1
+
+    tr, sp, _ = pair
+    big = sp.n_reduced > 500
+    if big and rpm:
+        pytest.skip("1180 DOF: 0 rpm only (CI time); 2800 rpm is checked at 304 DOF")
+    q_max = 4e7 if rpm else 1e4  # 2800 rpm: through the crossing (Q0); at rest a grid below it
+    a = level1(tr, 2, rpm * RPM, q_max=q_max, points=3)
+    with dense_path():
+        b = level1(tr, 2, rpm * RPM, q_max=q_max, points=3)
+    assert a.neutral_at_zero == b.neutral_at_zero
+    assert a.speed == b.speed > 0
+    assert _rel(a.log_decrement, b.log_decrement) <= TOL
+    assert _rel(a.frequency, b.frequency) <= TOL
+    assert (a.q0 is None) == (b.q0 is None)
+    if a.q0 is not None:
+        assert abs(a.q0 - b.q0) <= TOL * b.q0
