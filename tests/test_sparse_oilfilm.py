@@ -159,8 +159,18 @@ def test_runup_from_rest_sparse_equals_dense(monkeypatch):
         assert _rel(a.outputs[k], b.outputs[k]) <= TOL
 
 
-@pytest.mark.parametrize("rpm", [0.0, 2800.0])
-def test_level1_sparse_equals_dense(pair, rpm):
+def test_level1_sparse_equals_dense_at_rest(pair):
+    """0 rpm at 304 and 1180 DOF (see :func:`_level1_sparse_equals_dense`)."""
+    _level1_sparse_equals_dense(pair, 0.0)
+
+
+def test_level1_sparse_equals_dense_through_q0(pair300):
+    """2800 rpm through Q0 at 304 DOF (at 1180 DOF each dense step is a 2360-state eigen-solve:
+    too long for CI)."""
+    _level1_sparse_equals_dense(pair300, 2800.0)
+
+
+def _level1_sparse_equals_dense(pair, rpm):
     """API 617 level 1 on the films: the tracked first forward mode's log decrement and
     frequency on a fixed Q grid, and Q0 (its zero crossing), sparse (lowest-k Arnoldi and the
     follower) against the dense whole-spectrum path, to 1e-8; 0 rpm evaluated at 1 rpm, where
@@ -169,9 +179,6 @@ def test_level1_sparse_equals_dense(pair, rpm):
     from bevelrotor.analysis.level1 import level1
 
     tr, sp, _ = pair
-    big = sp.n_reduced > 500
-    if big and rpm:
-        pytest.skip("1180 DOF: 0 rpm only (CI time); 2800 rpm is checked at 304 DOF")
     q_max = 4e7 if rpm else 1e4  # 2800 rpm: through the crossing (Q0); at rest a grid below it
     a = level1(tr, 2, rpm * RPM, q_max=q_max, points=3)
     with dense_path():
