@@ -73,6 +73,7 @@ SPEED_OPTIONS = [
     ("response", "--speed", ["--excitation", "unbalance"]),
     ("export", "--speed", ["--fmu", "{tmp}/x.fmu"]),
     ("export", "--speed", ["--bearing-fmu", "1", "--fmu", "{tmp}/b.fmu"]),
+    ("export", "--speed", ["--bearing-ports", "--ssp", "{tmp}/w.ssp", "--step", "1e-6", "--duration", "1e-3"]),
     ("simulate", "--speed", ["--duration", "0.01", "--step", "1e-4"]),
     ("crosscheck", "--speed", []),
     ("level1", "--speed", []),
@@ -93,6 +94,8 @@ POSITIVE_OPTIONS = [
     ("simulate", "--duration", ["--speed", "1000", "--step", "1e-4", "--master", "exact"]),
     ("runup", "--step", ["--from", "500", "--to", "1000", "--duration", "0.5", "--bearings", "nonlinear"]),
     ("export", "--max-frequency", ["--speed", "3000", "--fmu", "{tmp}/x.fmu"]),
+    ("export", "--step", ["--speed", "4500", "--bearing-ports", "--ssp", "{tmp}/w.ssp", "--duration", "1e-3"]),
+    ("export", "--duration", ["--speed", "4500", "--bearing-ports", "--ssp", "{tmp}/w.ssp", "--step", "1e-6"]),
 ]
 COUNT_OPTIONS = [
     ("modes", "--count", ["--speed", "1000"]),
@@ -152,6 +155,15 @@ MESH_COUNT_OPTIONS = [
 @given(value=bad_count)
 def test_mesh_command_count_outside_range_names_the_option(cmd, opt, value):
     assert_names([cmd, MESH, "--speeds", "1000:2000:3", opt, value], opt)
+
+
+@SETTINGS
+@given(value=st.integers(max_value=1))
+def test_mesh_fmu_sub_steps_below_two_name_the_option(tmp_path, value):
+    # the periodic-mesh FMU (export --fmu of a [meshes.periodic] scenario)
+    assert_names(
+        ["export", MESH, "--speed", "2800", "--fmu", tmp_path / "m.fmu", "--mesh-steps", value], "--mesh-steps"
+    )
 
 
 @pytest.mark.parametrize("cmd", ["mesh-response", "mesh-campbell", "parametric"])

@@ -126,7 +126,10 @@ def _load(args):
         )
     model = RotorTrain(sc.train)
     check_model_size(model, getattr(args, "command", None))
-    if getattr(args, "ssp", None) and axial is None and not refuse_slide and speed is not None:
+    # the drivetrain SSP only: its motor and load hold the twist, so an axial slide is all that is
+    # left to hold; a --bearing-ports SSP has neither (its free modes are stated, not held)
+    drivetrain = getattr(args, "ssp", None) and not getattr(args, "bearing_ports", False)
+    if drivetrain and axial is None and not refuse_slide and speed is not None:
         sc, model = _default_thrust_bearing(args, sc, model, speed)
     return sc, model
 
